@@ -1,0 +1,34 @@
+import pytest
+
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.experiment_config import load_experiment
+
+
+def write(tmp_path, text):
+    path = tmp_path / "e.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_loads_and_resolves_relative_demo(tmp_path):
+    (tmp_path / "d.npz").write_bytes(b"")
+    e = load_experiment(write(tmp_path, "task: lock\ndirection: reverse\n"
+                                        "demonstration: {file: d.npz, unfinished: 0.5}"))
+    assert e.task == "lock" and e.direction == "reverse"
+    assert e.demonstration.unfinished == 0.5
+    assert e.base_dir == str(tmp_path.resolve())
+
+
+@pytest.mark.parametrize("text, message", [
+    ("task: cake", "task: unknown task 'cake'"),
+    ("direction: sideways", "direction: must be one of"),
+    ("demonstration: {unfinished: 0}", r"demonstration.unfinished: must be in \(0, 1\]"),
+    ("demonstration: {file: missing.npz}", "demonstration.file: no such file"),
+    ("simulation: {duration_s: -1}", "simulation.duration_s: must be positive"),
+    ("simulaton: {duration_s: 1}", "simulaton: unknown field"),
+    ("randomization_seed: one", "randomization_seed: expected an integer"),
+    ("base_dir: /tmp", "base_dir: not a YAML field"),
+])
+def test_bad_experiments_name_the_field(tmp_path, text, message):
+    with pytest.raises(UserError, match=message):
+        load_experiment(write(tmp_path, text))
