@@ -257,3 +257,85 @@ def transform_screw(X_AB, screw):
     q = R @ screw.q + p
     q = q - (q @ s) * s  # back to the point nearest A's origin
     return Screw("screw", s, q, screw.h)
+
+
+# --- Batched quaternion helpers (w, x, y, z), used by demonstrations and DMPs ---
+
+
+def quaternion_multiply(a, b):
+    """Hamilton product a * b of quaternions (..., 4), batched with broadcasting."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    return np.stack([
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    ], axis=-1)
+
+
+def quaternion_conjugate(q):
+    """Conjugate (inverse, for unit quaternions) of quaternions (..., 4)."""
+    q = np.array(q, dtype=float, copy=True)
+    q[..., 1:] *= -1
+    return q
+
+
+def rotvec_to_quaternion(w):
+    """Unit quaternions (..., 4), w >= 0, of rotation vectors (..., 3) (Exp map)."""
+    w = np.asarray(w, dtype=float)
+    t = np.linalg.norm(w, axis=-1)
+    small = t < _SMALL_ANGLE
+    ts = np.where(small, 1.0, t)
+    # sin(t/2)/t, with its series near 0.
+    k = np.where(small, 0.5 - t * t / 48, np.sin(ts / 2) / ts)
+    return np.concatenate([np.cos(t / 2)[..., None], w * k[..., None]], axis=-1)
+
+
+def quaternion_sign_continuity(q):
+    """Flip signs along a sequence (N, 4) so consecutive quaternions have q_i.q_{i-1} >= 0."""
+    q = np.array(q, dtype=float, copy=True)
+    if len(q) < 2:
+        return q
+    dots = np.einsum("ij,ij->i", q[1:], q[:-1])
+    flips = np.concatenate([[1.0], np.cumprod(np.where(dots < 0, -1.0, 1.0))])
+    return q * flips[:, None]
+
+
+def quaternion_slerp(q0, q1, u):
+    """Spherical interpolation between unit quaternions q0, q1 (..., 4) at u in [0, 1] (...).
+
+    Takes the shorter arc. Near-equal quaternions fall back to normalized lerp.
+    """
+    q0 = np.asarray(q0, dtype=float)
+    q1 = np.asarray(q1, dtype=float)
+    u = np.asarray(u, dtype=float)[..., None]
+    d = np.sum(q0 * q1, axis=-1, keepdims=True)
+    q1 = np.where(d < 0, -q1, q1)
+    d = np.abs(d)
+    omega = np.arccos(np.clip(d, -1.0, 1.0))
+    so = np.sin(omega)
+    near = so < 1e-9
+    sos = np.where(near, 1.0, so)
+    a = np.where(near, 1 - u, np.sin((1 - u) * omega) / sos)
+    b = np.where(near, u, np.sin(u * omega) / sos)
+    q = a * q0 + b * q1
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def compose(R1, p1, R2, p2):
+    """(R, p) of the product (R1, p1) (R2, p2), batched."""
+    return R1 @ R2, (R1 @ np.asarray(p2, dtype=float)[..., None])[..., 0] + p1
+
+
+def inverse(R, p):
+    """(R^T, -R^T p) of poses (R, p), batched."""
+    Rt = np.swapaxes(R, -1, -2)
+    return Rt, -(Rt @ np.asarray(p, dtype=float)[..., None])[..., 0]
+
+
+def to_rigid_transform(R, p):
+    """RigidTransform of one (R, p) pair; R must already be a rotation matrix."""
+    return RigidTransform(RotationMatrix(np.asarray(R, dtype=float)), np.asarray(p, dtype=float))

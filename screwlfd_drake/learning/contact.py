@@ -1,0 +1,99 @@
+"""Contact onset from the measured force, and the alignment check at onset.
+
+Onset is the first sample whose force norm reaches the threshold
+(parameters.yaml contact_detection.force_threshold_N = 2.5 N). The alignment
+check compares the motion direction over a short window before the onset with
+the one after it: if the EE keeps pushing the same way while the force is
+already significant, the intended motion is blocked by misalignment and the
+executor runs a spiral search after re-aligning the approach axis.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from screwlfd_drake.errors import UserError
+
+FORCE_THRESHOLD_N = 2.5
+
+
+def _force_norm(force_E):
+    return np.linalg.norm(np.asarray(force_E, dtype=float), axis=-1)
+
+
+def no_contact_message(threshold_n):
+    return f"no contact detected above {threshold_n:g} N — is force_E in newtons?"
+
+
+def contact_onset_index(force_E, threshold_n=None):
+    """Index of the first sample with |force_E| >= threshold; UserError if none."""
+    threshold_n = FORCE_THRESHOLD_N if threshold_n is None else float(threshold_n)
+    above = _force_norm(force_E) >= threshold_n
+    if not above.any():
+        raise UserError(no_contact_message(threshold_n))
+    return int(np.argmax(above))
+
+
+def last_contact_index(force_E, threshold_n=None):
+    """Index of the last sample with |force_E| >= threshold; UserError if none."""
+    threshold_n = FORCE_THRESHOLD_N if threshold_n is None else float(threshold_n)
+    above = _force_norm(force_E) >= threshold_n
+    if not above.any():
+        raise UserError(no_contact_message(threshold_n))
+    return int(len(above) - 1 - np.argmax(above[::-1]))
+
+
+@dataclass(frozen=True)
+class Alignment:
+    """Result of the alignment check at contact onset.
+
+    needs_alignment: the motion kept its direction through the onset while
+    the force was significant (blocked by misalignment: spiral search);
+    cosine: cosine of the mean motion directions before and after the onset;
+    approach_axis_W: unit approach direction before onset, world frame;
+    approach_axis_E: the same in the EE frame at onset.
+    """
+
+    needs_alignment: bool
+    cosine: float
+    approach_axis_W: np.ndarray
+    approach_axis_E: np.ndarray
+
+
+def _window_direction(p, a, b):
+    d = p[min(b, len(p) - 1)] - p[max(a, 0)]
+    n = np.linalg.norm(d)
+    return d / n if n > 0 else np.zeros(3), n
+
+
+def alignment_check(t, p_WE, R_WE, force_E, onset, window_s=0.1, cos_threshold=0.9,
+                    min_motion_m=2e-4, threshold_n=None):
+    """Compare short-window motion directions before and after the onset.
+
+    The window before is [onset - window, onset]; the one after is
+    [onset, onset + window]. If the EE barely moves after the onset its
+    direction is undefined and the cosine is reported as 1 when the force
+    still points against the approach (the motion is blocked), else 0.
+    """
+    threshold_n = FORCE_THRESHOLD_N if threshold_n is None else float(threshold_n)
+    t = np.asarray(t, dtype=float)
+    p = np.asarray(p_WE, dtype=float)
+    dt = float(np.median(np.diff(t)))
+    w = max(2, int(round(window_s / dt)))
+    d_before, n_before = _window_direction(p, onset - w, onset)
+    if n_before < min_motion_m:  # no approach motion: use the longer history
+        d_before, n_before = _window_direction(p, 0, onset)
+    d_after, n_after = _window_direction(p, onset, onset + w)
+    if n_after >= min_motion_m:
+        cosine = float(d_before @ d_after)
+    else:
+        # Blocked outright: motion stops while the force opposes the approach.
+        R0 = np.asarray(R_WE[onset])
+        f_W = R0 @ np.asarray(force_E[onset], dtype=float)
+        cosine = 1.0 if f_W @ d_before < -0.5 * threshold_n else 0.0
+    # Significant force throughout the window after onset (not a touch and go).
+    f_after = _force_norm(np.asarray(force_E)[onset:onset + w])
+    significant = bool(np.median(f_after) >= threshold_n) if len(f_after) else False
+    axis_E = np.asarray(R_WE[onset]).T @ d_before
+    return Alignment(needs_alignment=bool(cosine >= cos_threshold and significant),
+                     cosine=cosine, approach_axis_W=d_before, approach_axis_E=axis_E)
