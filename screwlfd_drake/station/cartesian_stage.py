@@ -1,0 +1,41 @@
+"""The Cartesian-to-joint stage on the controller side: X_WE_command -> panda.position.
+
+Drake's DifferentialInverseKinematicsIntegrator on the arm-only control
+plant, integrating open loop from its own state (not the measured joints),
+so the joint command a compliant controller sends stays where it put it.
+"""
+
+import numpy as np
+from pydrake.multibody.inverse_kinematics import (
+    DifferentialInverseKinematicsIntegrator, DifferentialInverseKinematicsParameters)
+from pydrake.systems.framework import DiagramBuilder
+
+from screwlfd_drake.station.panda import make_control_plant
+
+
+def make_pose_to_joint_stage(q0, time_step=1e-3, X_WBase=None):
+    """Diagram: in `X_WE_command` (abstract RigidTransform), out `panda.position` (7).
+
+    Returns (diagram, integrator). The integrator's default state is q0;
+    to restart elsewhere call `integrator.SetPositions(
+    integrator.GetMyMutableContextFromRoot(root_context), q)`.
+    """
+    from pydrake.math import RigidTransform
+    plant, frame_E = make_control_plant(X_WBase or RigidTransform())
+    plant.SetDefaultPositions(np.asarray(q0))
+    params = DifferentialInverseKinematicsParameters(plant.num_positions(), plant.num_velocities())
+    params.set_joint_position_limits((plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
+    v = plant.GetVelocityUpperLimits()
+    params.set_joint_velocity_limits((-v, v))
+    params.set_nominal_joint_position(np.asarray(q0))
+    # A weak pull towards q0 keeps the redundant elbow from drifting.
+    params.set_joint_centering_gain(0.1 * np.eye(7))
+    builder = DiagramBuilder()
+    ik = builder.AddSystem(DifferentialInverseKinematicsIntegrator(
+        plant, plant.world_frame(), frame_E, time_step, params))
+    ik.set_name("diff_ik")
+    builder.ExportInput(ik.GetInputPort("X_AE_desired"), "X_WE_command")
+    builder.ExportOutput(ik.get_output_port(), "panda.position")
+    diagram = builder.Build()
+    diagram.set_name("pose_to_joint")
+    return diagram, ik

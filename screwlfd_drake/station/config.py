@@ -1,0 +1,58 @@
+"""Station configuration, loadable from YAML with `yaml_load_typed`.
+
+Example (every field optional):
+
+    time_step: 0.001
+    point_contact_stiffness: 30000
+    ft_sensor: {force_noise_std: 0.05, lowpass_cutoff_hz: 200}
+"""
+
+from dataclasses import dataclass, field
+
+from pydrake.common.yaml import yaml_load_typed
+
+
+@dataclass
+class FtSensorConfig:
+    """The wrist F/T sensor's imperfections; defaults are an ideal sensor.
+
+    bias is [tx, ty, tz, fx, fy, fz] added to every reading (Nm, N).
+    A cutoff of 0 disables the first-order low-pass.
+    """
+
+    bias: list[float] = field(default_factory=lambda: [0.0] * 6)
+    force_noise_std: float = 0.0
+    torque_noise_std: float = 0.0
+    lowpass_cutoff_hz: float = 0.0
+    compensate_tool_weight: bool = True
+    compensate_grasped_object: bool = True
+    seed: int = 0
+
+
+@dataclass
+class StationConfig:
+    """Plant, contact and joint-controller settings of the simulated station."""
+
+    time_step: float = 0.001
+    contact_model: str = "point"            # point | hydroelastic_with_fallback
+    discrete_contact_approximation: str = "sap"
+    # Moderate so that contact in series with the 6D admittance of the
+    # controller stays stable at 1 ms.
+    point_contact_stiffness: float = 3.0e4  # N/m
+    hunt_crossley_dissipation: float = 5.0  # s/m
+    friction: float = 0.3
+    # Stiff implicit joint PD standing in for Franka's joint controller.
+    # Arm gravity is switched off (Franka compensates it internally).
+    joint_stiffness: list[float] = field(
+        default_factory=lambda: [3000.0] * 4 + [800.0] * 3)
+    joint_damping: list[float] = field(
+        default_factory=lambda: [120.0] * 4 + [10.0] * 3)
+    finger_stiffness: float = 500.0
+    finger_damping: float = 20.0
+    ft_sensor: FtSensorConfig = field(default_factory=FtSensorConfig)
+
+
+def load_station_config(path=None, data=None) -> StationConfig:
+    """Reads a StationConfig from a YAML file or string; defaults fill gaps."""
+    return yaml_load_typed(schema=StationConfig, filename=path, data=data,
+                           defaults=StationConfig()) if (path or data) else StationConfig()

@@ -1,0 +1,87 @@
+"""Grasp and release as weld constraints switched at run time.
+
+A weld constraint keeps the relative pose it was created with, so every
+grasp pose an object may be held at gets its own constraint, created before
+Finalize (e.g. one per regrasp angle of a screw). On a close command the
+candidate nearest to where the object now is in the hand is activated, if it
+is within reach; on open all are released.
+
+Constraint activity is a plant parameter, which no system may write during a
+simulation; the manager runs as the Simulator's monitor (after each step),
+which may. Call `install(simulator)` once the simulator exists.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RigidTransform
+
+
+@dataclass
+class GraspCandidate:
+    constraint_id: object
+    body: object              # the held body
+    X_EH: RigidTransform      # its pose in E while this constraint is active
+
+
+class GraspManager:
+    max_distance_m = 0.01
+    max_angle_rad = np.deg2rad(20)
+
+    def __init__(self, plant, frame_E):
+        self._plant = plant
+        self._frame_E = frame_E
+        self.candidates: list[GraspCandidate] = []
+        self._grasped_port = None
+
+    def add_candidate(self, body, X_EH):
+        """Creates the weld constraint for holding `body` at X_EH; before Finalize."""
+        E = self._frame_E
+        cid = self._plant.AddWeldConstraint(E.body(), E.GetFixedPoseInBodyFrame() @ X_EH,
+                                            body, RigidTransform())
+        self.candidates.append(GraspCandidate(cid, body, X_EH))
+
+    def set_command_port(self, grasped_port):
+        self._grasped_port = grasped_port
+
+    def active(self, plant_context):
+        return [c for c in self.candidates
+                if self._plant.GetConstraintActiveStatus(plant_context, c.constraint_id)]
+
+    def set_grasp(self, plant_context, candidate=None):
+        """Activates exactly `candidate` (None: release all)."""
+        for c in self.candidates:
+            self._plant.SetConstraintActiveStatus(plant_context, c.constraint_id, c is candidate)
+
+    def nearest(self, plant_context):
+        best, best_cost = None, np.inf
+        for c in self.candidates:
+            X_EB = self._plant.CalcRelativeTransform(plant_context, self._frame_E, c.body.body_frame())
+            X_err = c.X_EH.inverse() @ X_EB
+            dist = np.linalg.norm(X_err.translation())
+            angle = abs(X_err.rotation().ToAngleAxis().angle())
+            cost = dist / self.max_distance_m + angle / self.max_angle_rad
+            if dist <= self.max_distance_m and angle <= self.max_angle_rad and cost < best_cost:
+                best, best_cost = c, cost
+        return best
+
+    def sync(self, root_context):
+        """Makes the constraints follow the hand's grasp command."""
+        plant_context = self._plant.GetMyMutableContextFromRoot(root_context)
+        want = self._grasped_port.Eval(
+            self._grasped_port.get_system().GetMyContextFromRoot(root_context))[0] > 0.5
+        have = self.active(plant_context)
+        if want and not have:
+            candidate = self.nearest(plant_context)
+            if candidate is not None:
+                self.set_grasp(plant_context, candidate)
+        elif not want and have:
+            self.set_grasp(plant_context, None)
+
+    def install(self, simulator):
+        from pydrake.systems.framework import EventStatus
+
+        def monitor(root_context):
+            self.sync(root_context)
+            return EventStatus.Succeeded()
+        simulator.set_monitor(monitor)

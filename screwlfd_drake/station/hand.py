@@ -1,0 +1,51 @@
+"""The hand's driver: open/close command to finger set points and hand.state."""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.station.panda import FINGER_OPEN
+
+
+class HandDriver(LeafSystem):
+    """Parallel gripper: 1 closes (and grasps), 0 opens (and releases).
+
+    @system
+    name: HandDriver
+    input_ports:
+    - hand.command   (1-vector: > 0.5 close and grasp, else open and release;
+                      unconnected: closed)
+    - finger_state   (the hand instance's [q_left, q_right, v_left, v_right])
+    output_ports:
+    - finger_desired_state (to the plant's implicit finger PD)
+    - hand.state     (2-vector: [finger opening m, grasp commanded 0/1])
+    - grasped        (1-vector, the grasp command latched per step)
+    @endsystem
+
+    The grasp itself is a weld constraint the station's GraspManager
+    switches to follow `grasped`; the fingers only close for the picture
+    and are kept out of contact with the held object.
+    """
+
+    def __init__(self, grasp_width):
+        super().__init__()
+        self._closed = grasp_width / 2
+        self._command = self.DeclareVectorInputPort("hand.command", 1)
+        self._fingers = self.DeclareVectorInputPort("finger_state", 4)
+        self.DeclareVectorOutputPort("finger_desired_state", 4, self._desired)
+        self.DeclareVectorOutputPort("hand.state", 2, self._state)
+        self.DeclareVectorOutputPort("grasped", 1, self._grasped)
+
+    def _closing(self, context):
+        # Unconnected means "keep holding": every task starts pre-grasped.
+        return not self._command.HasValue(context) or self._command.Eval(context)[0] > 0.5
+
+    def _desired(self, context, output):
+        q = self._closed if self._closing(context) else FINGER_OPEN
+        output.SetFromVector([q, q, 0.0, 0.0])
+
+    def _state(self, context, output):
+        q = self._fingers.Eval(context)
+        output.SetFromVector([q[0] + q[1], float(self._closing(context))])
+
+    def _grasped(self, context, output):
+        output.SetFromVector([float(self._closing(context))])

@@ -1,0 +1,115 @@
+"""The task interface every fixture (peg, lock, and later battery, screw) follows.
+
+A task is its fixtures, the object the hand holds, its randomization and its
+success checks measured on the plant state. The station calls, in order:
+`add_to_plant` (before Finalize), `add_systems` (after), and at start
+`initial_X_WE` / `set_initial_state`. Frames: O is the fixture's frame
+(its entrance centre, z out of the hole), E the hand's TCP (see
+station/panda.py); the held object's pose in E is fixed by the grasp.
+
+Randomization: `randomize(rng)` returns the TRUE fixture pose, the nominal
+one perturbed by an AprilTag-like error; the controller is given the
+NOMINAL pose (`default_object_pose`), as it would be given the tag estimate.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+
+
+@dataclass
+class PoseError:
+    """Standard deviations of the fixture pose error (AprilTag-like)."""
+
+    translation_m: float = 0.002
+    rotation_deg: float = 1.5
+
+
+class Task:
+    """Base class; subclasses set `name`, `wrench_limits` and implement the hooks.
+
+    `wrench_limits` maps a phase to the task's `task_wrench` entry of
+    parameters.yaml (force_limit_N, torque_limit_Nm, tz_limit_Nm).
+    """
+
+    name = ""
+    wrench_limits: dict = {}
+    pose_error = PoseError()
+    # E above the fixture's entrance when a forward run starts, in O.
+    approach_height = 0.12
+
+    def default_object_pose(self) -> RigidTransform:
+        return RigidTransform([0.5, 0.0, 0.1])
+
+    def randomize(self, rng) -> RigidTransform:
+        """The true fixture pose for one trial: nominal times a seeded error.
+
+        The error is planar, as for a fixture standing on a table seen by a
+        tag: x, y offsets and a yaw, plus a small tilt a tenth of the yaw's.
+        """
+        e = self.pose_error
+        dx, dy = rng.normal(0.0, e.translation_m, 2)
+        yaw = np.deg2rad(rng.normal(0.0, e.rotation_deg))
+        roll, pitch = np.deg2rad(rng.normal(0.0, 0.1 * e.rotation_deg, 2))
+        X = self.default_object_pose()
+        return RigidTransform(RotationMatrix(RollPitchYaw(roll, pitch, yaw)) @ X.rotation(),
+                              X.translation() + [dx, dy, 0.0])
+
+    # -- building -----------------------------------------------------------
+    def add_to_plant(self, plant, X_WO):
+        """Adds fixtures and the held object's free body; returns nothing."""
+        raise NotImplementedError
+
+    def held_bodies(self, plant):
+        """Bodies the hand holds (their weight is compensated while grasped)."""
+        raise NotImplementedError
+
+    def grasp_poses(self):
+        """X_EH for each pre-created grasp weld (H: the held body's frame)."""
+        raise NotImplementedError
+
+    grasp_width = 0.02   # finger opening while holding, m
+
+    def add_systems(self, builder, plant):
+        """Task systems wired to the plant (e.g. the lock's latch)."""
+
+    # -- start state --------------------------------------------------------
+    def X_OE_start(self, reverse=False) -> RigidTransform:
+        """Where E starts, in O: above the entrance, or at the done state."""
+        raise NotImplementedError
+
+    def initial_X_WE(self, X_WO, reverse=False) -> RigidTransform:
+        return X_WO @ self.X_OE_start(reverse)
+
+    def set_initial_state(self, plant, plant_context, reverse=False):
+        """Fixture joints at the done state for a reverse run, else closed."""
+
+    # -- success (on the plant state) -----------------------------------------
+    def forward_success(self, plant, plant_context) -> bool:
+        raise NotImplementedError
+
+    def reverse_success(self, plant, plant_context) -> bool:
+        """The state part of reverse success; see `within_wrench_limits`."""
+        raise NotImplementedError
+
+    def within_wrench_limits(self, wrench_E, phase=None) -> bool:
+        """True if a logged (N, 6) wrench [tx, ty, tz, fx, fy, fz] stays inside
+        the limits of `phase` (default: the loosest of the task's phases)."""
+        w = np.atleast_2d(wrench_E)
+        limits = (self.wrench_limits[phase] if phase else
+                  {k: max(v[k] for v in self.wrench_limits.values())
+                   for k in next(iter(self.wrench_limits.values()))})
+        return bool(np.all(np.linalg.norm(w[:, 3:], axis=1) <= limits["force_limit_N"])
+                    and np.all(np.linalg.norm(w[:, :2], axis=1) <= limits["torque_limit_Nm"])
+                    and np.all(np.abs(w[:, 2]) <= limits["tz_limit_Nm"]))
+
+
+def X_E_down(yaw=0.0) -> RotationMatrix:
+    """E pointing down (z to -W z), turned by yaw about the approach axis."""
+    return RotationMatrix.MakeXRotation(np.pi) @ RotationMatrix.MakeZRotation(yaw)
+
+
+def box_inertia(mass, size):
+    from pydrake.multibody.tree import SpatialInertia, UnitInertia
+    return SpatialInertia(mass, np.zeros(3), UnitInertia.SolidBox(*size))

@@ -1,0 +1,68 @@
+"""Peg in hole: a 20 x 20 mm peg, a 21 x 21 mm hole 25 mm deep built of boxes.
+
+O is the hole's entrance centre, z out of the hole. The peg is held with its
+frame P on E (P's z along the peg, towards its tip); the tip is 30 mm beyond E.
+"""
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.tree import SpatialInertia, UnitInertia
+
+from screwlfd_drake.tasks.base import Task, X_E_down
+from screwlfd_drake.tasks.shapes import add_box
+
+PEG_SIDE, PEG_LENGTH, PEG_MASS = 0.020, 0.060, 0.1
+PEG_CENTER_IN_E = 0.0       # the peg's centre sits on E, its tip 30 mm beyond
+TIP_IN_P = PEG_LENGTH / 2
+CLEARANCE = 0.001           # parameters.yaml tasks.peg.clearance_m
+DEPTH = 0.025               # tasks.peg.max_depth_m
+SUCCESS_DEPTH = 0.023       # tasks.peg.success_depth_m
+WALL, FLOOR = 0.015, 0.01
+CHAMFER = 0.0015
+
+
+class PegTask(Task):
+    name = "peg"
+    wrench_limits = {"peg": {"force_limit_N": 25.0, "torque_limit_Nm": 2.0, "tz_limit_Nm": 10.0}}
+    grasp_width = PEG_SIDE
+
+    def add_to_plant(self, plant, X_WO, props):
+        hole = plant.AddModelInstance("hole")
+        body = plant.AddRigidBody("hole", hole, SpatialInertia(1.0, np.zeros(3), UnitInertia.SolidBox(.05, .05, .035)))
+        plant.WeldFrames(plant.world_frame(), body.body_frame(), X_WO)
+        inner = PEG_SIDE + CLEARANCE
+        outer = inner + 2 * WALL
+        grey = np.array([0.55, 0.55, 0.6, 1.0])
+        z = -DEPTH / 2
+        for s in (1, -1):
+            add_box(plant, body, f"wall_x{s:+d}", (WALL, outer, DEPTH), (s * (inner + WALL) / 2, 0, z), props, grey)
+            add_box(plant, body, f"wall_y{s:+d}", (inner, WALL, DEPTH), (0, s * (inner + WALL) / 2, z), props, grey)
+        add_box(plant, body, "floor", (outer, outer, FLOOR), (0, 0, -DEPTH - FLOOR / 2), props, grey)
+        peg = plant.AddModelInstance("peg")
+        self._peg = plant.AddRigidBody("peg", peg, SpatialInertia(
+            PEG_MASS, np.zeros(3), UnitInertia.SolidBox(PEG_SIDE, PEG_SIDE, PEG_LENGTH)))
+        add_box(plant, self._peg, "peg", (PEG_SIDE, PEG_SIDE, PEG_LENGTH), (0, 0, 0), props,
+                np.array([0.85, 0.45, 0.1, 1.0]))
+        self._hole = body
+
+    def held_bodies(self, plant):
+        return [plant.GetBodyByName("peg")]
+
+    def grasp_poses(self):
+        return [RigidTransform([0, 0, PEG_CENTER_IN_E])]
+
+    def X_OE_start(self, reverse=False):
+        tip_height = -0.024 if reverse else self.approach_height
+        return RigidTransform(X_E_down(), [0, 0, tip_height + PEG_CENTER_IN_E + TIP_IN_P])
+
+    def depth(self, plant, plant_context):
+        """How far the peg's tip is below the entrance, m (negative: above)."""
+        X_OP = plant.CalcRelativeTransform(plant_context, plant.GetBodyByName("hole").body_frame(),
+                                           plant.GetBodyByName("peg").body_frame())
+        return -(X_OP @ np.array([0, 0, TIP_IN_P]))[2]
+
+    def forward_success(self, plant, plant_context):
+        return bool(self.depth(plant, plant_context) > SUCCESS_DEPTH)
+
+    def reverse_success(self, plant, plant_context):
+        return bool(self.depth(plant, plant_context) < -0.002)
