@@ -1,0 +1,158 @@
+"""Parameters of the skill controller, as dataclasses for `yaml_load_typed`.
+
+Defaults are the paper's published values (`reference/parameters.yaml`)
+wherever the paper gives one; fields the paper leaves open (debounce times,
+the spiral's pressing force, the release probe's dither) carry our own
+defaults, each marked "ours" with the reason.
+
+Load a file with `pydrake.common.yaml.yaml_load_typed(schema=ControllerConfig,
+filename=...)` or, for one-line user errors, `screwlfd_drake.config_io`.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass
+class ContactDetectionConfig:
+    force_threshold_N: float = 2.5
+    # Ours: a contact must persist this long, so one noisy sample is no contact.
+    debounce_s: float = 0.005
+    # Ours: contact ends below this fraction of the threshold (hysteresis).
+    release_fraction: float = 0.6
+
+
+@dataclass
+class SpiralSearchConfig:
+    rate_hz: float = 2.0
+    max_radius_m: float = 0.015
+    angular_rate_rad_s: float = 0.5
+    radial_rate_m_s: float = 0.000125
+    termination_force_N: float = 4.0
+    termination_stable_samples: int = 5
+    # Ours: time to turn the approach axis onto the insertion direction.
+    align_duration_s: float = 1.0
+    # Ours: the axial force the search keeps while it slides over the surface;
+    # above termination_force_N so that "force dropped" means "fell in".
+    press_force_N: float = 6.0
+    # Ours: integral gain (m/s per N) and speed cap of the pressing depth.
+    press_gain_m_per_Ns: float = 0.0005
+    press_max_speed_m_s: float = 0.005
+
+
+@dataclass
+class CartesianAdmittanceConfig:
+    """Order x, y, z (translation), rx, ry, rz (rotation), EE frame."""
+
+    M_diag: list[float] = field(default_factory=lambda: [0.2, 0.2, 0.2, 0.05, 0.05, 0.05])
+    B_diag: list[float] = field(default_factory=lambda: [40.0, 40.0, 40.0, 3.0, 3.0, 3.0])
+    K_diag: list[float] = field(default_factory=lambda: [1000.0, 1000.0, 1000.0, 4.0, 4.0, 4.0])
+    correction_limit_translation_m: float = 0.004
+    correction_limit_rotation_rad: float = 0.1
+
+
+@dataclass
+class ProgressAdmittanceConfig:
+    """B_theta = damping_speed_product / |nominal speed|, M_theta = mass_to_damping * B_theta."""
+
+    damping_speed_product: float = 10.0
+    mass_to_damping: float = 0.05
+    termination_speed_fraction: float = 0.10
+    termination_duration_s: float = 0.3
+
+
+@dataclass
+class LoadWeights:
+    """The weights of the scalar load L (paper eq. load)."""
+
+    kF_par: float = 1.0
+    kT_par: float = 5.0
+    kF_perp: float = 0.1
+    kT_perp: float = 0.1
+
+
+@dataclass
+class WrenchLimits:
+    """Safety limits: |F|, the torque perpendicular to the tool z axis, |tz|."""
+
+    force_limit_N: float = 25.0
+    torque_limit_Nm: float = 2.0
+    tz_limit_Nm: float = 10.0
+    # Ours: a limit must be exceeded this many consecutive ticks (1 ms each),
+    # so that a single contact-solver spike does not end a trial.
+    debounce_samples: int = 3
+
+
+@dataclass
+class ReleaseProbingConfig:
+    # All ours: the paper says "every short period", "small circular dither".
+    period_s: float = 1.0          # one probe starts every period ...
+    window_s: float = 0.5          # ... and dithers this long
+    radius_m: float = 0.0005       # dither circle radius, orthogonal to the axis
+    frequency_hz: float = 4.0      # dither revolutions per second
+    load_threshold: float = 0.5    # released when median |L| over a window is below
+
+
+@dataclass
+class RegraspConfig:
+    enabled: bool = False
+    trigger_rotation_rad: float = math.radians(90.0)
+    rotate_back_rad: float = math.radians(90.0)
+    # Ours: gripper and rewind timing.
+    rotate_speed_rad_s: float = 0.5
+    open_duration_s: float = 0.5
+    close_duration_s: float = 0.5
+
+
+@dataclass
+class SupervisorConfig:
+    timeout_s: float = 120.0
+    # Ours: if the DMP ends without contact, wait this long before giving up.
+    no_contact_grace_s: float = 1.0
+
+
+@dataclass
+class ControllerConfig:
+    timestep_s: float = 0.001
+    contact: ContactDetectionConfig = field(default_factory=ContactDetectionConfig)
+    spiral: SpiralSearchConfig = field(default_factory=SpiralSearchConfig)
+    admittance_6d: CartesianAdmittanceConfig = field(default_factory=CartesianAdmittanceConfig)
+    progress: ProgressAdmittanceConfig = field(default_factory=ProgressAdmittanceConfig)
+    # Load weights for translation and for screw primitives: the lock's two
+    # phases have different weights; every other task uses one set for both.
+    load_translation: LoadWeights = field(default_factory=LoadWeights)
+    load_screw: LoadWeights = field(default_factory=LoadWeights)
+    limits: WrenchLimits = field(default_factory=WrenchLimits)
+    probing: ReleaseProbingConfig = field(default_factory=ReleaseProbingConfig)
+    regrasp: RegraspConfig = field(default_factory=RegraspConfig)
+    supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
+
+
+# The paper's task_wrench table: (weights, limits) per task and phase.
+_TASK_WRENCH = {
+    "peg": ((1.0, 5.0, 0.1, 0.1), (25.0, 2.0, 10.0)),
+    "battery": ((1.5, 10.0, 1.0, 1.0), (25.0, 3.0, 10.0)),
+    "lock_insertion": ((0.5, 1.0, 0.1, 0.1), (25.0, 2.0, 0.6)),
+    "lock_rotation": ((1.0, 30.0, 0.1, 0.1), (25.0, 2.0, 0.6)),
+    "screw": ((1.0, 30.0, 0.1, 0.1), (25.0, 3.0, 10.0)),
+}
+TASKS = ("peg", "battery", "lock", "screw")
+
+
+def _weights(key):
+    return LoadWeights(*_TASK_WRENCH[key][0])
+
+
+def controller_config_for_task(task):
+    """ControllerConfig with the task's load weights, limits and regrasp flag."""
+    if task not in TASKS:
+        raise ValueError(f"unknown task {task!r} (known: {', '.join(TASKS)})")
+    translation_key = "lock_insertion" if task == "lock" else task
+    screw_key = "lock_rotation" if task == "lock" else task
+    force, torque, tz = _TASK_WRENCH[translation_key][1]
+    return ControllerConfig(
+        load_translation=_weights(translation_key),
+        load_screw=_weights(screw_key),
+        limits=WrenchLimits(force_limit_N=force, torque_limit_Nm=torque, tz_limit_Nm=tz),
+        regrasp=RegraspConfig(enabled=task == "screw"),
+    )

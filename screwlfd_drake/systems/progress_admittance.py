@@ -1,0 +1,116 @@
+"""ProgressAdmittance: the 1D admittance on the progress speed along a screw."""
+
+import math
+
+from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.controller_config import LoadWeights, ProgressAdmittanceConfig
+from screwlfd_drake.wrench import scalar_load
+
+
+def nominal_speed(primitive):
+    """theta_dot_0 = theta_end / duration_s (rad/s for screws, m/s for translations)."""
+    return abs(float(primitive.theta_end)) / float(primitive.duration_s)
+
+
+class ProgressAdmittance(LeafSystem):
+    """Integrates the progress theta of the active primitive under the load L.
+
+    @system
+    name: ProgressAdmittance
+    input_ports:
+    - wrench_E
+    - axis_E
+    - primitive_index
+    - primitive_epoch
+    - enable
+    output_ports:
+    - theta
+    - theta_dot
+    - done
+    - load
+    @endsystem
+
+    - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
+      applies to the tool, in the EE frame E about E's origin.
+    - axis_E: 6-vector [s_E, q_E], the primitive's screw axis in the current
+      EE frame (ScrewPrimitiveGenerator's output).
+    - primitive_index: which primitive of the constructor's list is active.
+    - primitive_epoch: a counter; every change restarts progress from
+      theta = 0 for the primitive then at primitive_index.
+    - enable: 1 to integrate; 0 freezes theta (e.g. while regrasping).
+    - theta, theta_dot: progress and its speed.
+    - done: 1 once theta_dot has stayed below termination_speed_fraction of
+      the nominal speed for termination_duration_s (latched until restart).
+    - load: the scalar load L of the last tick (see `wrench.scalar_load`).
+
+    Per tick: L from the wrench about the axis, then the paper's
+    M_theta v' + B_theta v = -L integrated exactly over the tick (L held),
+    theta_dot = theta_dot_0 + v, theta += theta_dot dt. B_theta = 10 /
+    theta_dot_0 and M_theta = 0.05 B_theta, so a steady load L = 10 stops
+    progress whatever the primitive's speed. All outputs are discrete state.
+    """
+
+    def __init__(self, primitives, load_translation=LoadWeights(), load_screw=LoadWeights(),
+                 config=ProgressAdmittanceConfig(), period_s=1e-3):
+        super().__init__()
+        if not primitives:
+            raise ValueError("ProgressAdmittance needs at least one primitive")
+        self._dt = period_s
+        self._speed, self._damping, self._decay, self._weights = [], [], [], []
+        for primitive in primitives:
+            speed = nominal_speed(primitive)
+            damping = config.damping_speed_product / speed
+            mass = config.mass_to_damping * damping
+            self._speed.append(speed)
+            self._damping.append(damping)
+            self._decay.append(math.exp(-period_s * damping / mass))
+            self._weights.append(load_screw if primitive.kind == "screw" else load_translation)
+        self._stall_fraction = config.termination_speed_fraction
+        self._stall_ticks = max(1, round(config.termination_duration_s / period_s))
+
+        self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
+        self._axis = self.DeclareVectorInputPort("axis_E", 6)
+        self._index = self.DeclareVectorInputPort("primitive_index", 1)
+        self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
+        self._enable = self.DeclareVectorInputPort("enable", 1)
+        self._theta = self.DeclareDiscreteState(1)
+        self._theta_dot = self.DeclareDiscreteState(1)
+        self._done = self.DeclareDiscreteState(1)
+        self._load = self.DeclareDiscreteState(1)
+        # [v, stall ticks, latched epoch, latched index]; epoch -1 = none yet.
+        self._internal = self.DeclareDiscreteState([0.0, 0.0, -1.0, 0.0])
+        self.DeclareStateOutputPort("theta", self._theta)
+        self.DeclareStateOutputPort("theta_dot", self._theta_dot)
+        self.DeclareStateOutputPort("done", self._done)
+        self.DeclareStateOutputPort("load", self._load)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, state):
+        v, stall, epoch, index = context.get_discrete_state(self._internal).get_value()
+        new_epoch = self._epoch.Eval(context)[0]
+        if new_epoch != epoch:
+            index = min(max(int(self._index.Eval(context)[0]), 0), len(self._speed) - 1)
+            state.get_mutable_vector(self._internal).SetFromVector([0.0, 0.0, new_epoch, index])
+            state.get_mutable_vector(self._theta).SetAtIndex(0, 0.0)
+            state.get_mutable_vector(self._theta_dot).SetAtIndex(0, self._speed[index])
+            state.get_mutable_vector(self._done).SetAtIndex(0, 0.0)
+            state.get_mutable_vector(self._load).SetAtIndex(0, 0.0)
+            return
+        if epoch < 0 or self._enable.Eval(context)[0] < 0.5:
+            return
+        i = int(index)
+        axis = self._axis.Eval(context)
+        load = scalar_load(self._wrench.Eval(context), axis[:3], axis[3:], self._weights[i])
+        # Exact step of v' = -(B v + L) / M with L held over the tick.
+        steady = -load / self._damping[i]
+        v = steady + (v - steady) * self._decay[i]
+        theta_dot = self._speed[i] + v
+        theta = context.get_discrete_state(self._theta).GetAtIndex(0) + theta_dot * self._dt
+        stall = stall + 1 if theta_dot < self._stall_fraction * self._speed[i] else 0
+        state.get_mutable_vector(self._internal).SetFromVector([v, stall, epoch, index])
+        state.get_mutable_vector(self._theta).SetAtIndex(0, theta)
+        state.get_mutable_vector(self._theta_dot).SetAtIndex(0, theta_dot)
+        state.get_mutable_vector(self._load).SetAtIndex(0, load)
+        if stall >= self._stall_ticks:
+            state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)

@@ -1,0 +1,155 @@
+"""ScrewPrimitiveGenerator: the nominal pose T0 exp(xi theta) of the active primitive."""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.systems._pose import axis_angle_matrix, make_pose, pose_to_vector
+
+
+@dataclass(frozen=True)
+class PrimitiveSpec:
+    """What the generator needs of a primitive; the Skill's primitives fit too.
+
+    kind 'screw': unit axis s, point q on it, pitch h (m/rad), theta in rad;
+    kind 'translation': unit direction s, theta in metres (q, h unused).
+    s and q are in the frame of the primitive's start pose.
+    """
+
+    kind: str
+    s: tuple
+    q: tuple
+    h: float
+    theta_end: float
+    duration_s: float
+
+
+class _Axis:
+    """A primitive's constants, precomputed for the per-tick pose."""
+
+    def __init__(self, primitive):
+        self.screw = primitive.kind == "screw"
+        s = np.asarray(primitive.s, dtype=float)
+        self.s = s / np.linalg.norm(s)
+        self.q = np.asarray(primitive.q, dtype=float) if self.screw else np.zeros(3)
+        self.h = float(primitive.h) if self.screw else 0.0
+
+    def motion(self, theta):
+        """(R, p) of exp(xi theta): about the axis through q, h theta along it."""
+        if not self.screw:
+            return np.eye(3), self.s * theta
+        R = axis_angle_matrix(self.s, theta)
+        return R, self.q - R @ self.q + (self.h * theta) * self.s
+
+
+class ScrewPrimitiveGenerator(LeafSystem):
+    """Turns progress theta into the desired pose along the active primitive.
+
+    @system
+    name: ScrewPrimitiveGenerator
+    input_ports:
+    - theta
+    - X_WE_start
+    - X_WE_measured
+    - primitive_index
+    - primitive_epoch
+    - rewind_angle
+    output_ports:
+    - X_WE_desired
+    - axis_E
+    - rotation
+    @endsystem
+
+    - theta: progress of the active primitive (ProgressAdmittance).
+    - X_WE_start: RigidTransform, latched as T0 on the tick the epoch changes.
+      Wire it to the pose command before this system (the PoseSelector's
+      output) so that a new primitive starts where the last source left off.
+    - X_WE_measured: RigidTransform, the measured EE pose.
+    - primitive_index: the primitive to run, latched with T0.
+    - primitive_epoch: a counter; each change starts primitive_index anew.
+    - rewind_angle: phi >= 0, turns the tool back about the screw axis by
+      phi without moving along it (the open-gripper rotation of a regrasp).
+    - X_WE_desired: T0 exp(xi theta) R_axis(-phi); T0 itself while no
+      primitive has been latched (identity before the first epoch).
+    - axis_E: 6-vector [s_E, q_E], the latched primitive's axis expressed in
+      the measured EE frame; for a translation q_E = 0 (moments about E).
+    - rotation: the rotation about the axis since T0 was latched, theta for
+      screw primitives and 0 for translations (the regrasp trigger).
+
+    Primitives come from the constructor in execution order (for a reverse
+    skill: reversed and negated). Outputs depend on theta, rewind_angle and
+    X_WE_measured directly and on X_WE_start only through the latch, so the
+    start input may close a loop through the pose selector.
+    """
+
+    def __init__(self, primitives, period_s=1e-3):
+        super().__init__()
+        if not primitives:
+            raise ValueError("ScrewPrimitiveGenerator needs at least one primitive")
+        self._axes = [_Axis(p) for p in primitives]
+        self._theta = self.DeclareVectorInputPort("theta", 1)
+        self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
+        self._measured = self.DeclareAbstractInputPort(
+            "X_WE_measured", AbstractValue.Make(RigidTransform()))
+        self._index = self.DeclareVectorInputPort("primitive_index", 1)
+        self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
+        self._rewind = self.DeclareVectorInputPort("rewind_angle", 1)
+        # [epoch, index, R0 row-major (9), p0 (3)]; epoch -1 = nothing latched.
+        self._latch = self.DeclareDiscreteState(
+            np.concatenate([[-1.0, 0.0], pose_to_vector(RigidTransform())]))
+        latch_ticket = self.discrete_state_ticket(self._latch)
+        theta_ticket = self.input_port_ticket(self._theta.get_index())
+        self.DeclareAbstractOutputPort(
+            "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_desired,
+            {latch_ticket, theta_ticket, self.input_port_ticket(self._rewind.get_index())})
+        self.DeclareVectorOutputPort(
+            "axis_E", 6, self._calc_axis,
+            {latch_ticket, self.input_port_ticket(self._measured.get_index())})
+        self.DeclareVectorOutputPort("rotation", 1, self._calc_rotation, {latch_ticket, theta_ticket})
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, state):
+        epoch = self._epoch.Eval(context)[0]
+        if epoch == context.get_discrete_state(self._latch).GetAtIndex(0):
+            return
+        index = min(max(int(self._index.Eval(context)[0]), 0), len(self._axes) - 1)
+        X0 = self._start.Eval(context)
+        state.get_mutable_vector(self._latch).SetFromVector(
+            np.concatenate([[epoch, index], pose_to_vector(X0)]))
+
+    def _latched(self, context):
+        v = context.get_discrete_state(self._latch).get_value()
+        return v[0] >= 0, self._axes[int(v[1])], v[2:11].reshape(3, 3), v[11:14]
+
+    def _calc_desired(self, context, output):
+        active, axis, R0, p0 = self._latched(context)
+        if not active:
+            output.set_value(make_pose(R0, p0))
+            return
+        R, p = axis.motion(self._theta.Eval(context)[0])
+        phi = self._rewind.Eval(context)[0]
+        if phi != 0.0 and axis.screw:
+            # Rotation by -phi about the axis, which exp(xi theta) maps to itself.
+            Rb = axis_angle_matrix(axis.s, -phi)
+            p = p + R @ (axis.q - Rb @ axis.q)
+            R = R @ Rb
+        output.set_value(make_pose(R0 @ R, p0 + R0 @ p))
+
+    def _calc_axis(self, context, output):
+        _, axis, R0, p0 = self._latched(context)
+        X_WE = self._measured.Eval(context)
+        R_EW = X_WE.rotation().matrix().T
+        s_E = R_EW @ (R0 @ axis.s)
+        if axis.screw:
+            q_E = R_EW @ (p0 + R0 @ axis.q - X_WE.translation())
+            q_E = q_E - (q_E @ s_E) * s_E  # the axis point nearest E's origin
+        else:
+            q_E = np.zeros(3)
+        output.SetFromVector(np.concatenate([s_E, q_E]))
+
+    def _calc_rotation(self, context, output):
+        _, axis, _, _ = self._latched(context)
+        output.SetAtIndex(0, self._theta.Eval(context)[0] if axis.screw else 0.0)

@@ -1,0 +1,99 @@
+import math
+
+import numpy as np
+import pytest
+
+from screwlfd_drake.controller_config import LoadWeights, ProgressAdmittanceConfig
+from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
+from screwlfd_drake.systems.screw_primitive_generator import PrimitiveSpec
+from tests.systems.helpers import advance_ticks, simulator_for, value, wrench
+
+# A translation along +z, 10 mm in 2 s: theta_dot_0 = 5 mm/s, B = 2000, M = 100.
+TRANSLATION = PrimitiveSpec("translation", (0, 0, 1), (0, 0, 0), math.inf, 0.010, 2.0)
+# A screw about z, 90 degrees in 3 s.
+SCREW = PrimitiveSpec("screw", (0, 0, 1), (0, 0, 0), 0.001, math.pi / 2, 3.0)
+WEIGHTS = LoadWeights(kF_par=1.0, kT_par=5.0, kF_perp=0.0, kT_perp=0.0)
+
+
+def make(force_z=0.0, torque_z=0.0):
+    system = ProgressAdmittance([TRANSLATION, SCREW], WEIGHTS, WEIGHTS, ProgressAdmittanceConfig())
+    simulator, context = simulator_for(system)
+    fix = {name: system.GetInputPort(name) for name in
+           ("wrench_E", "axis_E", "primitive_index", "primitive_epoch", "enable")}
+    fix["wrench_E"].FixValue(context, wrench((0, 0, torque_z), (0, 0, force_z)))
+    fix["axis_E"].FixValue(context, [0, 0, 1, 0, 0, 0])
+    fix["primitive_index"].FixValue(context, [0])
+    fix["primitive_epoch"].FixValue(context, [1])
+    fix["enable"].FixValue(context, [1])
+    advance_ticks(simulator, 1)  # the first tick latches the epoch
+    return system, simulator, context, fix
+
+
+def test_free_motion_runs_at_nominal_speed_and_never_ends():
+    system, simulator, context, _ = make()
+    advance_ticks(simulator, 1000)
+    assert value(system, context, "theta_dot") == pytest.approx(0.005)
+    assert value(system, context, "theta") == pytest.approx(0.005, rel=1e-9)
+    assert value(system, context, "done") == 0.0
+
+
+def test_step_load_matches_the_analytic_first_order_response():
+    load = 4.0  # N opposing: F_z = -4
+    system, simulator, context, _ = make(force_z=-load)
+    B, tau = 10.0 / 0.005, 0.05
+    for ticks in (10, 40, 100, 300):
+        advance_ticks(simulator, ticks - (round(context.get_time() * 1000) - 1))
+        t = ticks * 1e-3
+        expected = 0.005 - load / B * (1.0 - math.exp(-t / tau))
+        assert value(system, context, "theta_dot") == pytest.approx(expected, rel=1e-9)
+    assert value(system, context, "load") == pytest.approx(load)
+
+
+def test_opposing_load_slows_and_assisting_load_speeds_up():
+    slow, sim_s, ctx_s, _ = make(force_z=-3.0)
+    fast, sim_f, ctx_f, _ = make(force_z=+3.0)
+    advance_ticks(sim_s, 500)
+    advance_ticks(sim_f, 500)
+    assert value(slow, ctx_s, "theta_dot") < 0.005 < value(fast, ctx_f, "theta_dot")
+
+
+def test_stall_reports_done_after_0_3_s_below_10_percent():
+    # L = B theta_dot_0 = 10 drives theta_dot = theta_dot_0 exp(-t / 0.05), below
+    # 10 % from t = 0.05 ln 10 = 0.115 s; done 0.3 s later, at 0.415 s.
+    system, simulator, context, _ = make(force_z=-10.0)
+    advance_ticks(simulator, 400)
+    assert value(system, context, "done") == 0.0
+    advance_ticks(simulator, 20)
+    assert value(system, context, "done") == 1.0
+
+
+def test_new_epoch_restarts_progress_for_the_selected_primitive():
+    system, simulator, context, fix = make(force_z=-10.0)
+    advance_ticks(simulator, 600)
+    assert value(system, context, "done") == 1.0
+    fix["primitive_index"].FixValue(context, [1])
+    fix["primitive_epoch"].FixValue(context, [2])
+    fix["wrench_E"].FixValue(context, wrench())
+    advance_ticks(simulator, 1)
+    assert value(system, context, "theta") == 0.0
+    assert value(system, context, "done") == 0.0
+    advance_ticks(simulator, 1000)
+    assert value(system, context, "theta") == pytest.approx(math.pi / 2 / 3.0, rel=1e-9)
+
+
+def test_screw_torque_about_the_axis_is_weighted():
+    system, simulator, context, fix = make()
+    fix["primitive_index"].FixValue(context, [1])
+    fix["primitive_epoch"].FixValue(context, [2])
+    fix["wrench_E"].FixValue(context, wrench(torque=(0, 0, -0.2)))
+    advance_ticks(simulator, 3)
+    assert value(system, context, "load") == pytest.approx(5.0 * 0.2)
+
+
+def test_disabled_progress_is_frozen():
+    system, simulator, context, fix = make()
+    advance_ticks(simulator, 100)
+    theta = value(system, context, "theta")
+    fix["enable"].FixValue(context, [0])
+    advance_ticks(simulator, 100)
+    assert value(system, context, "theta") == theta

@@ -1,0 +1,101 @@
+import math
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from screwlfd_drake.geometry import Screw, exp_se3
+from screwlfd_drake.systems.screw_primitive_generator import PrimitiveSpec, ScrewPrimitiveGenerator
+from tests.systems.helpers import advance_ticks, pose, simulator_for, value
+
+S = np.array([0.2, -0.3, 0.9]) / np.linalg.norm([0.2, -0.3, 0.9])
+Q_RAW = np.array([0.01, 0.02, -0.005])
+Q = Q_RAW - (Q_RAW @ S) * S  # the point nearest the origin, as a Skill stores it
+SCREW = PrimitiveSpec("screw", tuple(S), tuple(Q), 0.0008, 1.2, 4.0)
+TRANSLATION = PrimitiveSpec("translation", (0.0, 0.6, -0.8), (0, 0, 0), math.inf, 0.02, 2.0)
+X0 = pose((0.3, -0.2, 1.1), (0.5, 0.1, 0.4))
+
+
+def make(index=0, theta=0.0, rewind=0.0):
+    system = ScrewPrimitiveGenerator([SCREW, TRANSLATION])
+    simulator, context = simulator_for(system)
+    fix = {n: system.GetInputPort(n) for n in
+           ("theta", "X_WE_start", "X_WE_measured", "primitive_index", "primitive_epoch",
+            "rewind_angle")}
+    fix["theta"].FixValue(context, [theta])
+    fix["X_WE_start"].FixValue(context, X0)
+    fix["X_WE_measured"].FixValue(context, X0)
+    fix["primitive_index"].FixValue(context, [index])
+    fix["primitive_epoch"].FixValue(context, [1])
+    fix["rewind_angle"].FixValue(context, [rewind])
+    advance_ticks(simulator, 1)
+    return system, simulator, context, fix
+
+
+def desired(system, context):
+    return system.GetOutputPort("X_WE_desired").Eval(context)
+
+
+def assert_pose_close(X, Y, tol=1e-12):
+    assert np.allclose(X.GetAsMatrix4(), Y.GetAsMatrix4(), atol=tol)
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.3, 1.2, -0.4, 3.0])
+def test_screw_pose_is_start_times_exp_of_twist(theta):
+    system, _, context, _ = make(0, theta)
+    xi = Screw("screw", S, Q, SCREW.h).twist()
+    assert_pose_close(desired(system, context), X0 @ exp_se3(xi, theta))
+
+
+def test_translation_pose_moves_along_the_direction_in_the_start_frame():
+    system, _, context, _ = make(1, 0.015)
+    xi = np.concatenate([np.zeros(3), TRANSLATION.s])
+    assert_pose_close(desired(system, context), X0 @ exp_se3(xi, 0.015))
+    assert value(system, context, "rotation") == 0.0
+
+
+def test_start_pose_is_latched_on_epoch_change_only():
+    system, simulator, context, fix = make(0, 0.5)
+    before = desired(system, context)
+    fix["X_WE_start"].FixValue(context, RigidTransform())
+    advance_ticks(simulator, 5)
+    assert_pose_close(desired(system, context), before)
+    fix["primitive_epoch"].FixValue(context, [2])
+    advance_ticks(simulator, 1)
+    xi = Screw("screw", S, Q, SCREW.h).twist()
+    assert_pose_close(desired(system, context), exp_se3(xi, 0.5))
+
+
+def test_axis_in_the_measured_frame():
+    system, _, context, fix = make(0, 0.7)
+    # At the start pose the axis is the primitive's own.
+    assert np.allclose(value(system, context, "axis_E"), np.concatenate([S, Q]))
+    # Along the screw the axis is invariant: the same coordinates at T(theta).
+    fix["X_WE_measured"].FixValue(context, desired(system, context))
+    assert np.allclose(value(system, context, "axis_E"), np.concatenate([S, Q]), atol=1e-12)
+    # From a frame shifted by d along E's x axis, q moves by -d (off the axis direction).
+    d = np.array([0.01, 0.0, 0.0])
+    fix["X_WE_measured"].FixValue(context, X0 @ RigidTransform(d))
+    q_expected = Q - d - ((Q - d) @ S) * S
+    assert np.allclose(value(system, context, "axis_E"), np.concatenate([S, q_expected]))
+
+
+def test_rotation_output_is_theta_for_a_screw():
+    system, _, context, _ = make(0, 0.9)
+    assert value(system, context, "rotation") == pytest.approx(0.9)
+
+
+def test_rewind_turns_back_about_the_axis_without_advancing():
+    theta, phi = 1.0, math.pi / 2
+    system, _, context, _ = make(0, theta, rewind=phi)
+    xi = Screw("screw", S, Q, SCREW.h).twist()
+    pure_rotation = Screw("screw", S, Q, 0.0).twist()
+    expected = X0 @ exp_se3(xi, theta) @ exp_se3(pure_rotation, -phi)
+    assert_pose_close(desired(system, context), expected)
+
+
+def test_start_input_has_no_direct_feedthrough():
+    system = ScrewPrimitiveGenerator([SCREW])
+    start = system.GetInputPort("X_WE_start").get_index()
+    for name in ("X_WE_desired", "axis_E", "rotation"):
+        assert not system.HasDirectFeedthrough(start, system.GetOutputPort(name).get_index())
