@@ -1,0 +1,91 @@
+"""CartesianAdmittance: the 6D M-B-K pose correction in the EE frame."""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.controller_config import CartesianAdmittanceConfig
+from screwlfd_drake.systems._pose import make_pose, rotvec_matrix
+from screwlfd_drake.systems.modes import AdmittanceMode
+
+
+class CartesianAdmittance(LeafSystem):
+    """Corrects the desired pose by M dx'' + B dx' + K dx = w, clamped per axis.
+
+    @system
+    name: CartesianAdmittance
+    input_ports:
+    - wrench_E
+    - X_WE_desired
+    - mode
+    output_ports:
+    - X_WE_command
+    - correction
+    @endsystem
+
+    - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
+      applies to the tool, in the EE frame E about E's origin. The correction
+      yields to it: a push along +x moves the command along +x.
+    - X_WE_desired: RigidTransform, the nominal pose D.
+    - mode: an `AdmittanceMode`: 1 integrate, 0 keep the correction frozen
+      (a safe hold), -1 set it to zero.
+    - X_WE_command: X_WD * X_DC, the correction C = (exp(dtheta), dp)
+      applied in the desired EE frame (direct feedthrough of X_WE_desired).
+    - correction: 6-vector dx = [dp (m), dtheta (rad, rotation vector)], the
+      paper's order and the order of the M, B, K diagonals.
+
+    Semi-implicit Euler per tick: v += dt M^-1 (w - B v - K dx), dx += dt v.
+    An axis that reaches its limit (correction_limit_*) stops there with zero
+    velocity, so the correction does not wind up against a hard contact.
+    """
+
+    def __init__(self, config=CartesianAdmittanceConfig(), period_s=1e-3):
+        super().__init__()
+        self._dt = period_s
+        self._M = np.asarray(config.M_diag, dtype=float)
+        self._B = np.asarray(config.B_diag, dtype=float)
+        self._K = np.asarray(config.K_diag, dtype=float)
+        if not (self._M.shape == self._B.shape == self._K.shape == (6,)):
+            raise ValueError("admittance M_diag, B_diag and K_diag need 6 entries each")
+        self._limit = np.array([config.correction_limit_translation_m] * 3
+                               + [config.correction_limit_rotation_rad] * 3)
+        self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
+        self._desired = self.DeclareAbstractInputPort(
+            "X_WE_desired", AbstractValue.Make(RigidTransform()))
+        self._mode = self.DeclareVectorInputPort("mode", 1)
+        self._correction = self.DeclareDiscreteState(6)
+        self._velocity = self.DeclareDiscreteState(6)
+        self.DeclareAbstractOutputPort(
+            "X_WE_command", lambda: AbstractValue.Make(RigidTransform()), self._calc_command,
+            {self.discrete_state_ticket(self._correction),
+             self.input_port_ticket(self._desired.get_index())})
+        self.DeclareStateOutputPort("correction", self._correction)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, state):
+        mode = self._mode.Eval(context)[0]
+        if mode == AdmittanceMode.FROZEN:
+            return
+        if mode == AdmittanceMode.RESET:
+            state.get_mutable_vector(self._correction).SetZero()
+            state.get_mutable_vector(self._velocity).SetZero()
+            return
+        w = self._wrench.Eval(context)
+        force_first = np.concatenate([w[3:], w[:3]])
+        x = context.get_discrete_state(self._correction).get_value()
+        v = context.get_discrete_state(self._velocity).get_value()
+        v = v + self._dt * (force_first - self._B * v - self._K * x) / self._M
+        x = x + self._dt * v
+        clamped = np.abs(x) > self._limit
+        if clamped.any():
+            x = np.clip(x, -self._limit, self._limit)
+            v = np.where(clamped, 0.0, v)
+        state.get_mutable_vector(self._correction).SetFromVector(x)
+        state.get_mutable_vector(self._velocity).SetFromVector(v)
+
+    def _calc_command(self, context, output):
+        X_WD = self._desired.Eval(context)
+        dx = context.get_discrete_state(self._correction).get_value()
+        R_WD = X_WD.rotation().matrix()
+        output.set_value(make_pose(R_WD @ rotvec_matrix(dx[3:]), X_WD.translation() + R_WD @ dx[:3]))

@@ -1,0 +1,164 @@
+"""SpiralSearch: re-align the approach axis, then a sampled spiral until the peg drops in."""
+
+import math
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.controller_config import SpiralSearchConfig
+from screwlfd_drake.systems._pose import make_pose, pose_to_vector, rotvec_matrix
+
+SEARCHING, FOUND, EXHAUSTED = 0.0, 1.0, -1.0
+
+
+def alignment_rotation(R_WE, insertion_direction_W, approach_axis_E=(0.0, 0.0, 1.0)):
+    """Rotation vector (world frame) of the smallest turn of the approach axis onto the direction.
+
+    The smallest turn has its axis perpendicular to both directions, so it
+    leaves the rotation about the approach axis as it was (the twist part
+    of a swing-twist split). Opposite directions turn by pi about an axis
+    perpendicular to the approach axis.
+    """
+    a = np.asarray(R_WE) @ np.asarray(approach_axis_E, float)
+    a = a / np.linalg.norm(a)
+    d = np.asarray(insertion_direction_W, float)
+    d = d / np.linalg.norm(d)
+    axis = np.cross(a, d)
+    sin, cos = np.linalg.norm(axis), float(a @ d)
+    if sin < 1e-12:
+        if cos > 0:
+            return np.zeros(3)
+        helper = np.eye(3)[np.argmin(np.abs(a))]
+        axis = np.cross(a, helper)
+        return math.pi * axis / np.linalg.norm(axis)
+    return math.atan2(sin, cos) * axis / sin
+
+
+def realign_approach_axis(R_WE, insertion_direction_W, approach_axis_E=(0.0, 0.0, 1.0)):
+    """R_WE turned so that its approach axis is the insertion direction, twist kept."""
+    return rotvec_matrix(alignment_rotation(R_WE, insertion_direction_W, approach_axis_E)) @ np.asarray(R_WE)
+
+
+class SpiralSearch(LeafSystem):
+    """Aligns the tool's z axis with the insertion direction, then searches in a spiral.
+
+    @system
+    name: SpiralSearch
+    input_ports:
+    - wrench_E
+    - X_WE_start
+    - enable
+    output_ports:
+    - X_WE_desired
+    - offset_S
+    - status
+    - done
+    @endsystem
+
+    - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
+      applies to the tool, in the EE frame E about E's origin.
+    - X_WE_start: RigidTransform, latched on the first enabled tick (no
+      feedthrough).
+    - enable: 1-vector; the search runs while it is 1 and restarts on the
+      next rising edge.
+    - X_WE_desired: the start pose with its z axis turned onto the insertion
+      direction (linearly in angle over align_duration_s), then moved by
+      offset_S in that aligned frame S.
+    - offset_S: 3-vector [x, y, depth] in S: the spiral point in the plane
+      orthogonal to the approach axis, and the pressing depth along it.
+    - status: 0 searching, 1 found, -1 the spiral passed max_radius_m.
+    - done: 1 once found.
+
+    After the alignment the spiral point is resampled at rate_hz: sample k
+    at search time t_k = k / rate_hz lies at radius radial_rate t_k and
+    angle angular_rate t_k. Meanwhile `depth` is an integral force loop that
+    keeps the axial push (-fz) at press_force_N. At every sample the push is
+    compared with termination_force_N: when it is below, the peg has started
+    to drop in, the spiral stops there and the next samples check it; found
+    once termination_stable_samples consecutive samples are below. A sample
+    above it resumes the spiral where it stopped.
+    `insertion_direction_W` None keeps the start orientation.
+    """
+
+    def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3):
+        super().__init__()
+        self._c = config
+        self._dt = period_s
+        self._direction = None if insertion_direction_W is None else np.asarray(insertion_direction_W, float)
+        self._sample_ticks = max(1, round(1.0 / (config.rate_hz * period_s)))
+        self._align_ticks = max(1, round(config.align_duration_s / period_s))
+        self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
+        self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
+        self._enable = self.DeclareVectorInputPort("enable", 1)
+        # [running, ticks since start, spiral samples placed, stable samples]
+        self._clock = self.DeclareDiscreteState(4)
+        # [R0 row-major (9), p0 (3), alignment rotation vector (3), alignment fraction]
+        self._frame = self.DeclareDiscreteState(np.concatenate([pose_to_vector(RigidTransform()), np.zeros(4)]))
+        self._offset = self.DeclareDiscreteState(3)
+        self._status = self.DeclareDiscreteState(1)
+        self._done = self.DeclareDiscreteState(1)
+        self.DeclareAbstractOutputPort(
+            "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_pose,
+            {self.discrete_state_ticket(self._frame), self.discrete_state_ticket(self._offset)})
+        self.DeclareStateOutputPort("offset_S", self._offset)
+        self.DeclareStateOutputPort("status", self._status)
+        self.DeclareStateOutputPort("done", self._done)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, state):
+        running, ticks, placed, stable = context.get_discrete_state(self._clock).get_value()
+        if self._enable.Eval(context)[0] < 0.5:
+            if running:
+                state.get_mutable_vector(self._clock).SetAtIndex(0, 0.0)
+            return
+        if not running:
+            self._begin(context, state)
+            return
+        if context.get_discrete_state(self._status).GetAtIndex(0) != SEARCHING:
+            return
+        ticks += 1
+        if ticks <= self._align_ticks:
+            state.get_mutable_vector(self._frame).SetAtIndex(15, ticks / self._align_ticks)
+            state.get_mutable_vector(self._clock).SetAtIndex(1, ticks)
+            return
+        c = self._c
+        x, y, depth = context.get_discrete_state(self._offset).get_value()
+        push = -self._wrench.Eval(context)[5]
+        rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
+                   c.press_max_speed_m_s)
+        depth += rate * self._dt
+        if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
+            stable = stable + 1 if push < c.termination_force_N else 0
+            if stable >= c.termination_stable_samples:
+                state.get_mutable_vector(self._status).SetAtIndex(0, FOUND)
+                state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
+            elif stable == 0:
+                t_k = placed / c.rate_hz
+                radius = c.radial_rate_m_s * t_k
+                if radius > c.max_radius_m:
+                    state.get_mutable_vector(self._status).SetAtIndex(0, EXHAUSTED)
+                else:
+                    angle = c.angular_rate_rad_s * t_k
+                    x, y = radius * math.cos(angle), radius * math.sin(angle)
+                    placed += 1
+        state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
+        state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable])
+
+    def _begin(self, context, state):
+        X = self._start.Eval(context)
+        R = X.rotation().matrix()
+        rotvec = np.zeros(3) if self._direction is None else alignment_rotation(R, self._direction)
+        state.get_mutable_vector(self._frame).SetFromVector(
+            np.concatenate([pose_to_vector(X), rotvec, [0.0]]))
+        state.get_mutable_vector(self._clock).SetFromVector([1.0, 0.0, 0.0, 0.0])
+        state.get_mutable_vector(self._offset).SetZero()
+        state.get_mutable_vector(self._status).SetAtIndex(0, SEARCHING)
+        state.get_mutable_vector(self._done).SetAtIndex(0, 0.0)
+
+    def _calc_pose(self, context, output):
+        f = context.get_discrete_state(self._frame).get_value()
+        offset = context.get_discrete_state(self._offset).get_value()
+        R_WS = rotvec_matrix(f[12:15] * f[15]) @ f[:9].reshape(3, 3)
+        output.set_value(make_pose(R_WS, f[9:12] + R_WS @ offset))

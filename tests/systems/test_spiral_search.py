@@ -1,0 +1,97 @@
+import math
+
+import numpy as np
+import pytest
+from pydrake.math import RollPitchYaw, RotationMatrix
+
+from screwlfd_drake.controller_config import SpiralSearchConfig
+from screwlfd_drake.systems.spiral_search import (
+    EXHAUSTED, FOUND, SEARCHING, SpiralSearch, realign_approach_axis)
+from tests.systems.helpers import advance_ticks, pose, simulator_for, value, wrench
+
+CONFIG = SpiralSearchConfig()
+DOWN = np.array([0.0, 0.0, -1.0])
+# A tool pointing down (E's z = world -z), tilted by 0.1 rad and turned 0.7 about its axis.
+R_TILTED = (RotationMatrix.MakeXRotation(0.1) @ RotationMatrix.MakeXRotation(math.pi)
+            @ RotationMatrix.MakeZRotation(0.7)).matrix()
+START = pose(p=(0.4, 0.0, 0.2))
+START.set_rotation(RotationMatrix(R_TILTED))
+
+
+def test_realignment_turns_the_approach_axis_and_keeps_the_twist():
+    R = realign_approach_axis(R_TILTED, DOWN)
+    assert np.allclose(R[:, 2], DOWN)
+    expected = (RotationMatrix.MakeXRotation(math.pi) @ RotationMatrix.MakeZRotation(0.7)).matrix()
+    assert np.allclose(R, expected)
+
+
+@pytest.mark.parametrize("rpy", [(0.3, -0.2, 1.0), (2.9, 0.1, -2.0), (math.pi, 0.0, 0.0)])
+def test_realignment_is_the_smallest_turn(rpy):
+    R0 = RotationMatrix(RollPitchYaw(*rpy)).matrix()
+    R = realign_approach_axis(R0, (0.0, 0.0, 1.0))
+    assert np.allclose(R[:, 2], [0.0, 0.0, 1.0])
+    angle = math.acos(np.clip((np.trace(R @ R0.T) - 1) / 2, -1, 1))
+    assert angle == pytest.approx(math.acos(np.clip(R0[2, 2], -1, 1)), abs=1e-9)
+
+
+def make(push_N, config=CONFIG):
+    system = SpiralSearch(config, insertion_direction_W=DOWN)
+    simulator, context = simulator_for(system)
+    system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -push_N)))
+    system.GetInputPort("X_WE_start").FixValue(context, START)
+    system.GetInputPort("enable").FixValue(context, [1])
+    advance_ticks(simulator, 1)  # latches the start pose
+    return system, simulator, context
+
+
+def desired(system, context):
+    return system.GetOutputPort("X_WE_desired").Eval(context)
+
+
+def test_alignment_ramps_then_spiral_points_follow_the_sampled_spiral():
+    system, simulator, context = make(push_N=CONFIG.press_force_N)
+    advance_ticks(simulator, 500)
+    half = desired(system, context).rotation().matrix()
+    assert 0.0 < half[2, 2] + 1.0 < 1.0 + R_TILTED[2, 2]  # half way down
+    advance_ticks(simulator, 500)
+    R_WS = realign_approach_axis(R_TILTED, DOWN)
+    assert np.allclose(desired(system, context).rotation().matrix(), R_WS)
+    # Samples k = 0, 1, ... every 0.5 s; after 3.2 s of search, 7 points were placed.
+    advance_ticks(simulator, 3200)
+    t_k = 6 / CONFIG.rate_hz
+    r = CONFIG.radial_rate_m_s * t_k
+    phi = CONFIG.angular_rate_rad_s * t_k
+    offset = value(system, context, "offset_S")
+    assert offset[:2] == pytest.approx([r * math.cos(phi), r * math.sin(phi)], abs=1e-12)
+    assert offset[2] == pytest.approx(0.0, abs=1e-12)  # the push is at its target
+    p = desired(system, context).translation()
+    assert np.allclose(p, START.translation() + R_WS @ offset)
+    assert value(system, context, "status") == SEARCHING
+
+
+def test_depth_loop_pushes_in_when_the_push_is_too_small():
+    system, simulator, context = make(push_N=CONFIG.press_force_N - 3.0)
+    advance_ticks(simulator, 1000 + 200)
+    rate = CONFIG.press_gain_m_per_Ns * 3.0
+    assert value(system, context, "offset_S")[2] == pytest.approx(rate * 0.2, rel=1e-9)
+
+
+def test_found_after_five_stable_samples_below_the_termination_force():
+    system, simulator, context = make(push_N=CONFIG.termination_force_N - 0.5)
+    # Samples at search times 0, 0.5, ..., 2.0 s; the fifth ends the search.
+    advance_ticks(simulator, 1000 + 2000)
+    assert value(system, context, "status") == SEARCHING
+    advance_ticks(simulator, 1)
+    assert value(system, context, "status") == FOUND
+    assert value(system, context, "done") == 1.0
+    assert not value(system, context, "offset_S")[:2].any()  # never moved on
+
+
+def test_exhausted_beyond_max_radius():
+    small = SpiralSearchConfig(max_radius_m=0.0002)  # reached at search time 1.6 s
+    system, simulator, context = make(push_N=small.press_force_N, config=small)
+    advance_ticks(simulator, 1000 + 1600)
+    assert value(system, context, "status") == SEARCHING
+    advance_ticks(simulator, 500)
+    assert value(system, context, "status") == EXHAUSTED
+    assert value(system, context, "done") == 0.0
