@@ -34,8 +34,11 @@ def _box_size(plant, scene_graph, body, name):
 def test_geometry_mirrors_the_model_files(built):
     plant, scene_graph, fixture, _ = built
     g = GEOMETRY
-    size, _ = _box_size(plant, scene_graph, fixture.battery, "can")
-    np.testing.assert_allclose(size, g.cell_size)
+    inspector = scene_graph.model_inspector()
+    spheres = plant.GetCollisionGeometriesForBody(fixture.battery)
+    extent = np.max([np.abs(inspector.GetPoseInFrame(gid).translation())
+                     + inspector.GetShape(gid).radius() for gid in spheres], axis=0)
+    np.testing.assert_allclose(2 * extent, g.cell_size)
     assert fixture.battery.default_mass() == pytest.approx(g.cell_mass)
     size, X = _box_size(plant, scene_graph, fixture.bed, "wall_positive")
     assert X.translation()[0] + size[0] / 2 == pytest.approx(g.positive_wall_x)
