@@ -18,8 +18,9 @@ def advance_ticks(simulator, ticks, period_s=1e-3):
     AdvanceTo, so after this call `ticks` updates have run and the next one
     will sample whatever the inputs are fixed to by then.
     """
-    t = simulator.get_context().get_time()
-    simulator.AdvanceTo(t + ticks * period_s)
+    done = round(simulator.get_context().get_time() / period_s)
+    # k * period, as Drake times its periodic events; t + n * period drifts.
+    simulator.AdvanceTo((done + ticks) * period_s)
 
 
 def value(system, context, name):

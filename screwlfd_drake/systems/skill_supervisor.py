@@ -1,0 +1,236 @@
+"""SkillSupervisor: the phase machine of a forward or reverse skill."""
+
+import math
+from typing import NamedTuple
+
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.controller_config import RegraspConfig, SupervisorConfig
+from screwlfd_drake.systems.modes import (
+    TERMINAL_MODES, AdmittanceMode, EndReason, PoseSource, SkillMode)
+
+_SOURCE = {
+    SkillMode.START: PoseSource.MEASURED,
+    SkillMode.FREE_SPACE: PoseSource.DMP,
+    SkillMode.SPIRAL_SEARCH: PoseSource.SPIRAL,
+    SkillMode.PRIMITIVE: PoseSource.PRIMITIVE,
+    SkillMode.REGRASP_OPEN: PoseSource.PRIMITIVE,
+    SkillMode.REGRASP_ROTATE: PoseSource.PRIMITIVE,
+    SkillMode.REGRASP_CLOSE: PoseSource.PRIMITIVE,
+    SkillMode.RELEASED: PoseSource.PRIMITIVE,
+    SkillMode.REVERSE_DMP: PoseSource.DMP,
+    SkillMode.DONE: PoseSource.HOLD,
+    SkillMode.SAFE_HOLD: PoseSource.HOLD,
+    SkillMode.TIMEOUT: PoseSource.HOLD,
+}
+_HAND_OPEN = (SkillMode.REGRASP_OPEN, SkillMode.REGRASP_ROTATE)
+
+
+class Phase(NamedTuple):
+    """The supervisor's abstract state (immutable; a transition makes a new one)."""
+
+    mode: SkillMode = SkillMode.START
+    epoch: int = 0
+    index: int = 0
+    entry_time: float = 0.0
+    handover: bool = False       # the one tick between a transition and its pose switch
+    source: PoseSource = PoseSource.MEASURED
+    pending_source: PoseSource = PoseSource.MEASURED
+    rewind: float = 0.0
+    pending_rewind: float = 0.0
+    end_reason: EndReason = EndReason.NONE
+    mark: float = math.nan       # when the forward DMP was first seen done
+
+
+class SkillSupervisor(LeafSystem):
+    """Sequences DMP, contact, alignment and spiral, primitives, regrasp and release.
+
+    @system
+    name: SkillSupervisor
+    input_ports:
+    - contact
+    - spiral_status
+    - progress_done
+    - released
+    - abort
+    - dmp_done
+    - rotation
+    output_ports:
+    - mode
+    - pose_source
+    - primitive_index
+    - primitive_epoch
+    - progress_enable
+    - probe_enable
+    - spiral_enable
+    - dmp_enable
+    - admittance_mode
+    - rewind_angle
+    - hand.command
+    - end_reason
+    @endsystem
+
+    Inputs are the 1-vector flags of the other systems (ContactDetector
+    contact, SpiralSearch status, ProgressAdmittance done, ReleaseProber
+    released, WrenchSafety abort, DmpSource done, ScrewPrimitiveGenerator
+    rotation); an input a direction never reads may stay unconnected
+    (forward never reads `released`, reverse never `contact` nor
+    `spiral_status`). Outputs: `mode` a SkillMode, `pose_source` a
+    PoseSource for the PoseSelector, the active primitive's index and epoch
+    (a counter bumped at every primitive start, which restarts progress and
+    latches the generator's start pose), enables for the progress
+    admittance, release prober, spiral search and DMP, the
+    CartesianAdmittance mode (frozen in a safe hold), the regrasp rewind
+    angle, `hand.command` (1 close / grasp, 0 open) and `end_reason` an
+    EndReason (0 while running).
+
+    Forward: START -> FREE_SPACE (DMP) -> on contact SPIRAL_SEARCH when the
+    skill's approach was blocked, else straight on -> PRIMITIVE k for k = 0..N-1,
+    each until progress stalls -> DONE. Reverse: START -> PRIMITIVE k (the
+    reversed primitives), each until released or stalled -> RELEASED after
+    the last -> REVERSE_DMP -> DONE. With regrasp enabled, a primitive whose
+    rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
+    (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
+    primitive again from the new pose. From any mode: SAFE_HOLD on abort,
+    TIMEOUT after timeout_s; both hold the last pose.
+
+    Every transition has a one-tick handover: the new epoch and enables are
+    visible at once, so the systems that latch a start pose read it on the
+    next tick, while pose_source and rewind_angle switch only after that
+    tick. Their start pose is then the pose still being commanded, and the
+    command stays continuous across the switch.
+    """
+
+    def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
+                 config=SupervisorConfig(), period_s=1e-3):
+        super().__init__()
+        if direction not in ("forward", "reverse"):
+            raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
+        if n_primitives < 1:
+            raise ValueError("a skill needs at least one primitive")
+        self._forward = direction == "forward"
+        self._n = int(n_primitives)
+        self._align = bool(needs_alignment)
+        self._regrasp = regrasp
+        self._config = config
+        self._inputs = {name: self.DeclareVectorInputPort(name, 1) for name in (
+            "contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation")}
+        self._phase = self.DeclareAbstractState(AbstractValue.Make(Phase()))
+        ticket = {self.abstract_state_ticket(self._phase)}
+        outputs = {
+            "mode": lambda ph: ph.mode,
+            "pose_source": lambda ph: ph.source,
+            "primitive_index": lambda ph: ph.index,
+            "primitive_epoch": lambda ph: ph.epoch,
+            "progress_enable": lambda ph: ph.mode == SkillMode.PRIMITIVE,
+            "probe_enable": lambda ph: ph.mode == SkillMode.PRIMITIVE and not self._forward,
+            "spiral_enable": lambda ph: ph.mode == SkillMode.SPIRAL_SEARCH,
+            "dmp_enable": lambda ph: ph.mode in (SkillMode.FREE_SPACE, SkillMode.REVERSE_DMP),
+            "admittance_mode": lambda ph: (AdmittanceMode.FROZEN if ph.mode in (
+                SkillMode.SAFE_HOLD, SkillMode.TIMEOUT) else AdmittanceMode.ACTIVE),
+            "rewind_angle": lambda ph: ph.rewind,
+            "hand.command": lambda ph: 0.0 if ph.mode in _HAND_OPEN else 1.0,
+            "end_reason": lambda ph: ph.end_reason,
+        }
+        for name, field in outputs.items():
+            self.DeclareVectorOutputPort(name, 1, self._output_calc(field), ticket)
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
+
+    def _output_calc(self, field):
+        def calc(context, output):
+            output.SetAtIndex(0, float(field(context.get_abstract_state(self._phase).get_value())))
+        return calc
+
+    def _flag(self, context, name):
+        return self._inputs[name].Eval(context)[0]
+
+    def _update(self, context, state):
+        ph = context.get_abstract_state(self._phase).get_value()
+        if ph.handover:
+            new = ph._replace(handover=False, source=ph.pending_source, rewind=ph.pending_rewind)
+            if ph.mode not in TERMINAL_MODES and self._flag(context, "abort") > 0.5:
+                new = self._enter(ph, context.get_time(), SkillMode.SAFE_HOLD, EndReason.WRENCH_LIMIT)
+        elif ph.mode in TERMINAL_MODES:
+            return
+        else:
+            new = self._next(ph, context, context.get_time())
+            if new is None:
+                return
+        state.get_mutable_abstract_state(self._phase).set_value(new)
+
+    def _enter(self, ph, t, mode, reason=EndReason.NONE, index=None):
+        """The handover Phase into `mode`; entering PRIMITIVE starts a new epoch."""
+        primitive = mode == SkillMode.PRIMITIVE
+        keeps_rewind = mode in TERMINAL_MODES or mode == SkillMode.REGRASP_CLOSE
+        return Phase(mode=mode, epoch=ph.epoch + primitive, index=ph.index if index is None else index,
+                     entry_time=t, handover=True, source=ph.source, pending_source=_SOURCE[mode],
+                     rewind=ph.rewind, pending_rewind=ph.rewind if keeps_rewind else 0.0,
+                     end_reason=reason)
+
+    def _next(self, ph, context, t):
+        """The next Phase, or None to stay."""
+        if self._flag(context, "abort") > 0.5:
+            return self._enter(ph, t, SkillMode.SAFE_HOLD, EndReason.WRENCH_LIMIT)
+        if t >= self._config.timeout_s:
+            return self._enter(ph, t, SkillMode.TIMEOUT, EndReason.TIMEOUT)
+        mode, elapsed = ph.mode, t - ph.entry_time
+        if mode == SkillMode.START:
+            if self._forward:
+                return self._enter(ph, t, SkillMode.FREE_SPACE)
+            return self._enter(ph, t, SkillMode.PRIMITIVE, index=0)
+        if mode == SkillMode.FREE_SPACE:
+            return self._free_space(ph, context, t)
+        if mode == SkillMode.SPIRAL_SEARCH:
+            status = self._flag(context, "spiral_status")
+            if status > 0.5:
+                return self._enter(ph, t, SkillMode.PRIMITIVE, index=0)
+            if status < -0.5:
+                return self._enter(ph, t, SkillMode.DONE, EndReason.SEARCH_FAILED)
+            return None
+        if mode == SkillMode.PRIMITIVE:
+            return self._primitive(ph, context, t)
+        rg = self._regrasp
+        if mode == SkillMode.REGRASP_OPEN and elapsed >= rg.open_duration_s:
+            return self._enter(ph, t, SkillMode.REGRASP_ROTATE)
+        if mode == SkillMode.REGRASP_ROTATE:
+            phi = min(rg.rotate_speed_rad_s * elapsed, rg.rotate_back_rad)
+            if phi >= rg.rotate_back_rad:
+                return self._enter(ph._replace(rewind=phi), t, SkillMode.REGRASP_CLOSE)
+            return ph._replace(rewind=phi)
+        if mode == SkillMode.REGRASP_CLOSE and elapsed >= rg.close_duration_s:
+            return self._enter(ph, t, SkillMode.PRIMITIVE)
+        if mode == SkillMode.RELEASED:
+            return self._enter(ph, t, SkillMode.REVERSE_DMP)
+        if mode == SkillMode.REVERSE_DMP and self._flag(context, "dmp_done") > 0.5:
+            return self._enter(ph, t, SkillMode.DONE, EndReason.COMPLETED)
+        return None
+
+    def _free_space(self, ph, context, t):
+        if self._flag(context, "contact") > 0.5:
+            if self._align:
+                return self._enter(ph, t, SkillMode.SPIRAL_SEARCH)
+            return self._enter(ph, t, SkillMode.PRIMITIVE, index=0)
+        if self._flag(context, "dmp_done") > 0.5:
+            if math.isnan(ph.mark):
+                return ph._replace(mark=t)
+            if t - ph.mark >= self._config.no_contact_grace_s:
+                return self._enter(ph, t, SkillMode.DONE, EndReason.NO_CONTACT)
+        return None
+
+    def _primitive(self, ph, context, t):
+        rg = self._regrasp
+        if rg.enabled and abs(self._flag(context, "rotation")) >= rg.trigger_rotation_rad:
+            return self._enter(ph, t, SkillMode.REGRASP_OPEN)
+        last = ph.index == self._n - 1
+        stalled = self._flag(context, "progress_done") > 0.5
+        if not self._forward and self._flag(context, "released") > 0.5:
+            if last:
+                return self._enter(ph, t, SkillMode.RELEASED)
+            return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
+        if stalled:
+            if not last:
+                return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
+            reason = EndReason.COMPLETED if self._forward else EndReason.STALLED
+            return self._enter(ph, t, SkillMode.DONE, reason)
+        return None

@@ -1,0 +1,188 @@
+import math
+
+import pytest
+
+from screwlfd_drake.controller_config import RegraspConfig, SupervisorConfig
+from screwlfd_drake.systems.modes import AdmittanceMode, EndReason, PoseSource, SkillMode
+from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
+from tests.systems.helpers import advance_ticks, simulator_for, value
+
+FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation")
+
+
+class Harness:
+    def __init__(self, direction="forward", n=2, align=False, regrasp=RegraspConfig(),
+                 config=SupervisorConfig()):
+        self.system = SkillSupervisor(direction, n, align, regrasp, config)
+        self.simulator, self.context = simulator_for(self.system)
+        for name in FLAGS:
+            self.set(name, 0.0)
+
+    def set(self, name, v):
+        self.system.GetInputPort(name).FixValue(self.context, [v])
+
+    def out(self, name):
+        return value(self.system, self.context, name)
+
+    def tick(self, n=1):
+        advance_ticks(self.simulator, n)
+
+    def pulse(self, name, v=1.0):
+        """Raise a flag for one tick (a latched flag is cleared by the new epoch)."""
+        self.set(name, v)
+        self.tick()
+        self.set(name, 0.0)
+
+    def mode(self):
+        return SkillMode(int(self.out("mode")))
+
+
+def test_forward_sequence_with_handover_of_the_pose_source():
+    h = Harness("forward", n=2)
+    h.tick()
+    assert h.mode() == SkillMode.FREE_SPACE
+    assert h.out("dmp_enable") == 1.0
+    assert h.out("pose_source") == PoseSource.MEASURED  # handover: the DMP latches this pose
+    h.tick()
+    assert h.out("pose_source") == PoseSource.DMP
+    h.tick(50)
+    h.pulse("contact")
+    assert h.mode() == SkillMode.PRIMITIVE
+    assert (h.out("primitive_index"), h.out("primitive_epoch")) == (0, 1)
+    assert h.out("dmp_enable") == 0.0 and h.out("progress_enable") == 1.0
+    assert h.out("pose_source") == PoseSource.DMP
+    h.tick()
+    assert h.out("pose_source") == PoseSource.PRIMITIVE
+    h.tick(10)
+    h.pulse("progress_done")
+    assert (h.out("primitive_index"), h.out("primitive_epoch")) == (1, 2)
+    h.tick(10)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.COMPLETED
+    h.tick()
+    assert h.out("pose_source") == PoseSource.HOLD
+    assert h.out("probe_enable") == 0.0
+
+
+def test_blocked_approach_runs_the_spiral_search_first():
+    h = Harness("forward", n=1, align=True)
+    h.tick(3)
+    h.pulse("contact")
+    assert h.mode() == SkillMode.SPIRAL_SEARCH
+    assert h.out("spiral_enable") == 1.0
+    h.tick(2)
+    assert h.out("pose_source") == PoseSource.SPIRAL
+    h.pulse("spiral_status", 1.0)
+    assert h.mode() == SkillMode.PRIMITIVE
+
+
+def test_exhausted_spiral_ends_the_skill():
+    h = Harness("forward", n=1, align=True)
+    h.tick(3)
+    h.pulse("contact")
+    h.tick(2)
+    h.pulse("spiral_status", -1.0)
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.SEARCH_FAILED
+
+
+def test_reverse_sequence_release_then_reverse_dmp():
+    h = Harness("reverse", n=2)
+    h.tick()
+    assert h.mode() == SkillMode.PRIMITIVE
+    assert h.out("probe_enable") == 1.0 and h.out("dmp_enable") == 0.0
+    h.tick(5)
+    h.pulse("released")
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 1)
+    h.tick(5)
+    h.pulse("released")
+    assert h.mode() == SkillMode.RELEASED
+    h.tick(2)
+    assert h.mode() == SkillMode.REVERSE_DMP
+    assert h.out("dmp_enable") == 1.0
+    h.tick(2)
+    assert h.out("pose_source") == PoseSource.DMP
+    h.pulse("dmp_done")
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.COMPLETED
+
+
+def test_reverse_stall_on_an_early_primitive_moves_on_and_on_the_last_fails():
+    h = Harness("reverse", n=2)
+    h.tick(3)
+    h.pulse("progress_done")
+    assert h.out("primitive_index") == 1
+    h.tick(3)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.STALLED
+
+
+@pytest.mark.parametrize("start_mode_ticks", [1, 60])
+def test_abort_from_any_mode_holds_and_latches(start_mode_ticks):
+    h = Harness("forward", n=1)
+    h.tick(start_mode_ticks)
+    h.pulse("abort")
+    assert h.mode() == SkillMode.SAFE_HOLD
+    assert h.out("admittance_mode") == AdmittanceMode.FROZEN
+    assert h.out("end_reason") == EndReason.WRENCH_LIMIT
+    h.pulse("contact")
+    h.tick(100)
+    assert h.mode() == SkillMode.SAFE_HOLD
+    assert h.out("pose_source") == PoseSource.HOLD
+
+
+def test_timeout():
+    h = Harness("forward", n=1, config=SupervisorConfig(timeout_s=0.05))
+    h.tick(49)
+    assert h.mode() == SkillMode.FREE_SPACE
+    h.tick(2)
+    assert h.mode() == SkillMode.TIMEOUT
+    assert h.out("end_reason") == EndReason.TIMEOUT
+
+
+def test_dmp_ending_without_contact():
+    h = Harness("forward", n=1, config=SupervisorConfig(no_contact_grace_s=0.2))
+    h.tick(3)
+    h.set("dmp_done", 1.0)
+    h.tick(200)
+    assert h.mode() == SkillMode.FREE_SPACE
+    h.tick(2)
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.NO_CONTACT
+
+
+def test_regrasp_opens_rewinds_closes_and_restarts_the_primitive():
+    rg = RegraspConfig(enabled=True, rotate_speed_rad_s=1.0, open_duration_s=0.1, close_duration_s=0.1)
+    h = Harness("forward", n=1, regrasp=rg)
+    h.tick(2)
+    h.pulse("contact")
+    h.tick(2)
+    epoch = h.out("primitive_epoch")
+    h.set("rotation", math.radians(91.0))
+    h.tick()
+    assert h.mode() == SkillMode.REGRASP_OPEN
+    assert h.out("hand.command") == 0.0 and h.out("progress_enable") == 0.0
+    h.set("rotation", 0.0)
+    h.tick(101)
+    assert h.mode() == SkillMode.REGRASP_ROTATE
+    h.tick(500)
+    assert h.out("rewind_angle") == pytest.approx(0.499, abs=1.5e-3)
+    assert h.out("hand.command") == 0.0
+    ticks = 500
+    while h.mode() != SkillMode.REGRASP_CLOSE and ticks < 3000:
+        h.tick()
+        ticks += 1
+    assert 1570 <= ticks <= 1572  # pi / 2 at 1 rad/s
+    assert h.out("hand.command") == 1.0
+    assert h.out("rewind_angle") == pytest.approx(math.pi / 2)
+    ticks = 0
+    while h.mode() != SkillMode.PRIMITIVE and ticks < 200:
+        h.tick()
+        ticks += 1
+    assert 100 <= ticks <= 101  # close_duration_s = 0.1 s
+    assert h.out("primitive_epoch") == epoch + 1 and h.out("primitive_index") == 0
+    assert h.out("rewind_angle") == pytest.approx(math.pi / 2)  # handover tick
+    h.tick()
+    assert h.out("rewind_angle") == 0.0
