@@ -1,0 +1,410 @@
+"""Twist-direction segmentation of the contact phase (the paper, Method B).
+
+Steps, each a function here:
+
+1. smoothing in SE(3) by filtering incremental twists (`smoothing.py`);
+2. direction-only features: per step the body twist log(T_i^-1 T_{i+1}) gives
+   a unit rotation axis d_w and a unit translation direction d_v; a step
+   slower than 1 deg/s or 1 mm/s (about the smoothed tremor of a hand at
+   rest) is directionless in that part and set to zero (`direction_features`);
+3. block-wise dominant directions: PCA (principal axis of the scatter of the
+   unit samples) per block of B samples, the sign taken from the block's net
+   motion; a block whose net motion is below 0.2 deg and 0.2 mm in a part
+   is directionless in that part (`range_directions`);
+4. block scanning with look-ahead confirmation (`scan_blocks`): a block is a
+   candidate boundary if its rotation or translation direction deviates from
+   the current segment's (cosine below tau); it is a transition only if the
+   next block is not consistent with the segment either;
+5. in-block refinement: the split k* minimizing the direction-consistency
+   cost (`refine_in_block`), searched over the transition block and the
+   directionless blocks right before it;
+6. global geometric refinement: adjacent segments whose directions agree in
+   both parts are merged, with the hysteresis deciding when a part counts
+   (`merge_similar`);
+7. dwell cleanup: segments below both 5 mm and 10 deg are merged into a
+   neighbour (`cleanup_dwells`), after which step 6 is repeated.
+
+Rules the paper leaves implicit, ours: a part a block shows none of counts
+against the segment only if the segment's ratio of rotation to translation
+says it should be visible in that block (a slow block cannot show a small
+part); a segment younger than the hysteresis minimum (2 mm and 5 deg of net
+motion) only grows, so its own slow start cannot split it.
+
+Index conventions: N poses give N-1 steps; step i moves pose i to pose i+1.
+A boundary at step k starts a new segment at pose k; segments are pose index
+ranges (start, end), end exclusive, partitioning 0..N.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from screwlfd_drake import geometry
+from screwlfd_drake.learning.config import LearningConfig, SegmentationConfig
+
+
+@dataclass
+class Features:
+    """Per-step direction features and prefix sums for O(1) range queries."""
+
+    dw: np.ndarray   # (M, 3) unit rotation axes, zero where negligible
+    dv: np.ndarray   # (M, 3) unit translation directions, zero where negligible
+    cw: np.ndarray   # (M+1, 3) prefix sums of the rotation increments
+    cv: np.ndarray   # (M+1, 3) prefix sums of the translation increments
+    Sw: np.ndarray   # (M+1, 3, 3) prefix sums of dw dw^T
+    Sv: np.ndarray   # (M+1, 3, 3) prefix sums of dv dv^T
+
+    @property
+    def num_steps(self):
+        return len(self.dw)
+
+
+def _prefix(a):
+    out = np.zeros((len(a) + 1,) + a.shape[1:])
+    np.cumsum(a, axis=0, out=out[1:])
+    return out
+
+
+def _units(x, eps):
+    n = np.linalg.norm(x, axis=-1, keepdims=True)
+    return np.where(n > eps, x / np.where(n > 0, n, 1.0), 0.0)
+
+
+def direction_features(xi, config=None, rate_hz=1000.0):
+    """Features of per-step twists xi (M, 6); negligible parts set to zero."""
+    cfg = config or SegmentationConfig()
+    eps_w = np.deg2rad(cfg.feature_min_rotation_deg_s) / rate_hz
+    eps_v = cfg.feature_min_translation_m_s / rate_hz
+    w, v = xi[:, :3], xi[:, 3:]
+    dw, dv = _units(w, eps_w), _units(v, eps_v)
+    return Features(dw=dw, dv=dv, cw=_prefix(w), cv=_prefix(v),
+                    Sw=_prefix(dw[:, :, None] * dw[:, None, :]),
+                    Sv=_prefix(dv[:, :, None] * dv[:, None, :]))
+
+
+@dataclass
+class Directions:
+    """Dominant directions of a range of steps (zero vector: directionless part)."""
+
+    w: np.ndarray
+    v: np.ndarray
+    rotation: float      # net rotation, rad
+    translation: float   # net translation, m
+
+    @property
+    def directionless(self):
+        return not self.w.any() and not self.v.any()
+
+
+def _principal(S, ref):
+    """Principal axis of a scatter matrix, signed along ref (the net motion)."""
+    if not np.any(S):
+        n = np.linalg.norm(ref)
+        return ref / n if n > 0 else np.zeros(3)
+    _, vecs = np.linalg.eigh(S)
+    e = vecs[:, -1]
+    return -e if e @ ref < 0 else e
+
+
+def range_directions(F, a, b, min_rotation_rad, min_translation_m):
+    """Directions of steps a..b-1; a part whose net motion is below its minimum is zero."""
+    ref_w = F.cw[b] - F.cw[a]
+    ref_v = F.cv[b] - F.cv[a]
+    rot, trans = float(np.linalg.norm(ref_w)), float(np.linalg.norm(ref_v))
+    w = _principal(F.Sw[b] - F.Sw[a], ref_w) if rot >= min_rotation_rad else np.zeros(3)
+    v = _principal(F.Sv[b] - F.Sv[a], ref_v) if trans >= min_translation_m else np.zeros(3)
+    return Directions(w, v, rot, trans)
+
+
+def _part_similarity(block_dir, seg_dir, expected, visible):
+    """Cosine of a block part to the segment's part.
+
+    A part zero in both agrees (1); a part the block has and the segment has
+    not disagrees (0). A part the segment has but the block shows none of
+    disagrees only if the segment's own ratio of rotation to translation
+    predicts `expected` motion in the block above `visible` (twice the
+    small-motion threshold): a slow block cannot show a small part.
+    """
+    if not block_dir.any():
+        if not seg_dir.any():
+            return 1.0
+        return 0.0 if expected > visible else 1.0
+    if not seg_dir.any():
+        return 0.0
+    return float(block_dir @ seg_dir)
+
+
+def consistent(block, seg, cfg):
+    """Both parts of the block agree with the segment (cosines above tau)."""
+    sim_w, sim_v = block_similarity(block, seg, cfg)
+    return sim_w > cfg.cos_threshold_rotation and sim_v > cfg.cos_threshold_translation
+
+
+def block_similarity(block, seg, cfg):
+    """(rotation, translation) similarity of a block's Directions to a segment's."""
+    small_w = np.deg2rad(cfg.small_motion_rotation_deg)
+    small_v = cfg.small_motion_translation_m
+    exp_w = seg.rotation / seg.translation * block.translation if seg.translation > 0 else np.inf
+    exp_v = seg.translation / seg.rotation * block.rotation if seg.rotation > 0 else np.inf
+    return (_part_similarity(block.w, seg.w, exp_w, 2 * small_w),
+            _part_similarity(block.v, seg.v, exp_v, 2 * small_v))
+
+
+def step_costs(F, a, b, target, cfg):
+    """Per-step cost l(f_i; target) for steps a..b-1."""
+    return (cfg.refinement_weight_rotation * (1.0 - F.dw[a:b] @ target.w)
+            + cfg.refinement_weight_translation * (1.0 - F.dv[a:b] @ target.v))
+
+
+def refine_in_block(F, a, b, before, after, cfg):
+    """k* in 0..b-a-1 minimizing sum_{i<k} l(f_i; before) + sum_{i>=k} l(f_i; after).
+
+    Ties (directionless samples cost the same under both) go to the latest k,
+    so a dwell ahead of the new motion stays with the old segment and the
+    boundary is where the new motion starts.
+    """
+    lb = step_costs(F, a, b, before, cfg)
+    la = step_costs(F, a, b, after, cfg)
+    L = b - a
+    # cost(k) = sum(lb[:k]) + sum(la[k:]), k = 0..L-1
+    cb = np.concatenate([[0.0], np.cumsum(lb)])[:L]
+    ca = np.cumsum(la[::-1])[::-1]
+    cost = cb + ca
+    m = cost.min()
+    return int(np.flatnonzero(cost <= m + 1e-9 * (1.0 + abs(m)))[-1])
+
+
+def block_bounds(num_steps, B):
+    """[(a, b), ...]: blocks of B steps; a tail shorter than B/2 joins the last block."""
+    if num_steps <= B:
+        return [(0, num_steps)]
+    starts = list(range(0, num_steps, B))
+    bounds = [(s, min(s + B, num_steps)) for s in starts]
+    if len(bounds) > 1 and bounds[-1][1] - bounds[-1][0] < B / 2:
+        a, _ = bounds[-2]
+        bounds = bounds[:-2] + [(a, num_steps)]
+    return bounds
+
+
+def scan_blocks(F, cfg):
+    """Boundary steps from block scanning, look-ahead confirmation and refinement."""
+    B = cfg.block_length_samples
+    small_w = np.deg2rad(cfg.small_motion_rotation_deg)
+    small_v = cfg.small_motion_translation_m
+    young_w = np.deg2rad(cfg.hysteresis_rotation_deg[0])
+    young_v = cfg.hysteresis_translation_m[0]
+    blocks = block_bounds(F.num_steps, B)
+    dirs = [range_directions(F, a, b, small_w, small_v) for a, b in blocks]
+    boundaries = []
+    seg_start = 0
+    for j, (a, b) in enumerate(blocks):
+        if dirs[j].directionless or a <= seg_start:
+            continue
+        seg = range_directions(F, seg_start, a, small_w, small_v)
+        if seg.rotation < young_w and seg.translation < young_v:
+            continue  # a young segment only grows
+        if consistent(dirs[j], seg, cfg):
+            continue
+        nxt = next((i for i in range(j + 1, len(blocks)) if not dirs[i].directionless), None)
+        if nxt is not None and consistent(dirs[nxt], seg, cfg):
+            continue  # a short fluctuation: absorbed
+        after = dirs[nxt] if nxt is not None else dirs[j]
+        # The directionless blocks just before (a dwell, or the slow start of
+        # the new motion) are searched too: the new motion may begin there.
+        i = j
+        while i > 0 and dirs[i - 1].directionless and blocks[i - 1][0] >= seg_start:
+            i -= 1
+        a0 = max(blocks[i][0], seg_start + 1)
+        k = refine_in_block(F, a0, b, seg, after, cfg)
+        if a0 + k > seg_start:
+            boundaries.append(a0 + k)
+            seg_start = a0 + k
+    return boundaries
+
+
+def _present(magnitude, lo, hi):
+    """Hysteresis state of a part: 2 present, 1 uncertain, 0 absent."""
+    return 2 if magnitude >= hi else (1 if magnitude >= lo else 0)
+
+
+def segment_similarity(A, B, cfg):
+    """(rotation, translation) similarity of two segments' Directions with hysteresis.
+
+    A part counts when its net motion is above the hysteresis maximum, does
+    not when below the minimum; in between it is compared by direction only
+    against a part that counts.
+    """
+    lo_w, hi_w = np.deg2rad(cfg.hysteresis_rotation_deg[0]), np.deg2rad(cfg.hysteresis_rotation_deg[1])
+    lo_v, hi_v = cfg.hysteresis_translation_m
+
+    def part(da, db, ma, mb, lo, hi):
+        sa, sb = _present(ma, lo, hi), _present(mb, lo, hi)
+        if sa < 2 and sb < 2:
+            return 1.0
+        if min(sa, sb) == 0:
+            return 0.0
+        if not da.any() or not db.any():
+            return 0.0
+        return float(da @ db)
+
+    return (part(A.w, B.w, A.rotation, B.rotation, lo_w, hi_w),
+            part(A.v, B.v, A.translation, B.translation, lo_v, hi_v))
+
+
+def _seg_dirs(F, seg, cfg):
+    return range_directions(F, seg[0], seg[1], np.deg2rad(cfg.small_motion_rotation_deg),
+                            cfg.small_motion_translation_m)
+
+
+def merge_similar(F, segments, cfg):
+    """Global refinement: merge the most similar adjacent pair while both parts agree."""
+    segs = list(segments)
+    while len(segs) > 1:
+        dirs = [_seg_dirs(F, s, cfg) for s in segs]
+        best, best_score = None, -np.inf
+        for i in range(len(segs) - 1):
+            sw, sv = segment_similarity(dirs[i], dirs[i + 1], cfg)
+            if sw > cfg.cos_threshold_rotation and sv > cfg.cos_threshold_translation:
+                if min(sw, sv) > best_score:
+                    best, best_score = i, min(sw, sv)
+        if best is None:
+            break
+        segs[best:best + 2] = [(segs[best][0], segs[best + 1][1])]
+    return segs
+
+
+def cleanup_dwells(F, segments, cfg):
+    """Merge segments below both dwell thresholds into a neighbour, smallest first.
+
+    The neighbour is the one whose directions agree more; with no evidence
+    either way the dwell joins the segment before it (so the boundary stays
+    where the next motion starts).
+    """
+    segs = list(segments)
+    min_w = np.deg2rad(cfg.dwell_rotation_deg)
+    min_v = cfg.dwell_translation_m
+    while len(segs) > 1:
+        dirs = [_seg_dirs(F, s, cfg) for s in segs]
+        small = [i for i, d in enumerate(dirs) if d.rotation < min_w and d.translation < min_v]
+        if not small:
+            break
+        i = min(small, key=lambda k: max(dirs[k].rotation / min_w, dirs[k].translation / min_v))
+        if i == 0:
+            j = 1
+        elif i == len(segs) - 1:
+            j = i - 1
+        else:
+            prev = sum(segment_similarity(dirs[i], dirs[i - 1], cfg))
+            nxt = sum(segment_similarity(dirs[i], dirs[i + 1], cfg))
+            j = i + 1 if nxt > prev and not dirs[i].directionless else i - 1
+        a, b = min(i, j), max(i, j)
+        segs[a:b + 1] = [(segs[a][0], segs[b][1])]
+    return segs
+
+
+def segment_features(F, cfg):
+    """All scanning and refinement steps on precomputed features; step ranges."""
+    cuts = scan_blocks(F, cfg)
+    M = F.num_steps
+    bounds = [0] + cuts + [M]
+    segs = [(bounds[i], bounds[i + 1]) for i in range(len(bounds) - 1)]
+    segs = merge_similar(F, segs, cfg)
+    while True:
+        before = len(segs)
+        segs = merge_similar(F, cleanup_dwells(F, segs, cfg), cfg)
+        if len(segs) == before:
+            break
+    return segs
+
+
+def _configs(config):
+    if config is None:
+        config = LearningConfig()
+    if isinstance(config, SegmentationConfig):
+        return config, LearningConfig().smoothing
+    return config.segmentation, config.smoothing
+
+
+def segment(R, p, config=None, rate_hz=1000.0, smoothed=False):
+    """Twist-direction segmentation of a pose sequence (R (N,3,3), p (N,3)).
+
+    Returns [(start, end), ...] pose index ranges (end exclusive) that
+    partition 0..N. `config` is a LearningConfig (smoothing + segmentation)
+    or a SegmentationConfig; pass smoothed=True if (R, p) already are.
+    """
+    from screwlfd_drake.learning.smoothing import smooth_se3
+
+    seg_cfg, smooth_cfg = _configs(config)
+    R = np.asarray(R, dtype=float)
+    p = np.asarray(p, dtype=float)
+    n = len(p)
+    if n < 2:
+        return [(0, n)]
+    if smoothed:
+        xi = geometry.relative_twists(R, p)
+    else:
+        _, _, xi = smooth_se3(R, p, rate_hz, smooth_cfg)
+    steps = segment_features(direction_features(xi, seg_cfg, rate_hz), seg_cfg)
+    return steps_to_pose_segments(steps, n)
+
+
+def steps_to_pose_segments(steps, n):
+    """Step ranges over N-1 steps -> pose ranges partitioning 0..N."""
+    starts = [a for a, _ in steps]
+    return [(starts[i], starts[i + 1] if i + 1 < len(starts) else n) for i in range(len(starts))]
+
+
+@dataclass
+class Segmentation:
+    """Segments of one demonstration, in its own sample indices.
+
+    segments: [(start, end)] over the contact phase (end exclusive);
+    contact: (onset, end) of the contact phase; grasp_intervals: the
+    grasped intervals within the contact phase that were segmented
+    separately (one interval without regrasps).
+    """
+
+    segments: list
+    contact: tuple
+    grasp_intervals: list = field(default_factory=list)
+
+    @property
+    def boundaries(self):
+        """Start sample of every segment."""
+        return [a for a, _ in self.segments]
+
+
+def contact_grasp_intervals(demo, onset, end):
+    """Grasped intervals within the contact phase [onset, end)."""
+    out = []
+    for a, b in demo.grasp_intervals():
+        a, b = max(a, onset), min(b, end)
+        if b - a >= 2:
+            out.append((a, b))
+    return out or [(onset, end)]
+
+
+def segment_demonstration(demo, config=None, smoothed_poses=None):
+    """Segment a demonstration's contact phase; indices over the whole demonstration.
+
+    Each grasped interval of the contact phase is segmented on its own (the
+    paper segments each grasped rotation before stitching). smoothed_poses:
+    (R, p) of the whole demonstration if already smoothed.
+    """
+    from screwlfd_drake.demonstration import contact_phase
+    from screwlfd_drake.learning.smoothing import smooth_se3
+
+    config = config or LearningConfig()
+    if isinstance(config, SegmentationConfig):
+        config = LearningConfig(segmentation=config)
+    onset, end = contact_phase(demo, config.contact_force_threshold_n)
+    if smoothed_poses is None:
+        R, p = demo.poses()
+        smoothed_poses = smooth_se3(R, p, demo.sample_rate_hz, config.smoothing)[:2]
+    Rs, ps = smoothed_poses
+    intervals = contact_grasp_intervals(demo, onset, end)
+    segments = []
+    for a, b in intervals:
+        segs = segment(Rs[a:b], ps[a:b], config, rate_hz=demo.sample_rate_hz, smoothed=True)
+        segments += [(a + s, a + e) for s, e in segs]
+    return Segmentation(segments=segments, contact=(onset, end), grasp_intervals=intervals)
