@@ -1,0 +1,80 @@
+"""What one simulated trial returns, and how it is saved and plotted.
+
+The time-series log is sampled every `log_period_s`: pose of E in W, the
+measured wrench (Drake order [tx, ty, tz, fx, fy, fz], in E), the progress
+theta of the active primitive, and the supervisor's mode.
+"""
+
+from dataclasses import dataclass, field
+from typing import Dict, List
+
+import numpy as np
+
+
+@dataclass
+class TrialResult:
+    success: bool
+    # Why the trial ended: done, wrench_limit, timeout, ...
+    reason: str
+    duration_s: float
+    peak_force_N: float
+    peak_torque_Nm: float
+    # Largest progress reached per primitive (index -> theta) and the
+    # demonstrated theta_end of each, to show extrapolation past the demo.
+    theta_reached: List[float] = field(default_factory=list)
+    theta_demonstrated: List[float] = field(default_factory=list)
+    wall_time_s: float = 0.0
+    log: Dict[str, np.ndarray] = field(default_factory=dict)
+    # Names of the supervisor modes, indexed by the integers in log["mode"].
+    mode_names: List[str] = field(default_factory=list)
+
+    def summary(self):
+        past = [f"{r:.4g}/{d:.4g}" for r, d in zip(self.theta_reached, self.theta_demonstrated)]
+        return (f"success={self.success} reason={self.reason} duration={self.duration_s:.2f}s "
+                f"peak |F|={self.peak_force_N:.1f} N peak |tau|={self.peak_torque_Nm:.2f} Nm "
+                f"theta reached/demonstrated=[{', '.join(past)}] "
+                f"(simulated in {self.wall_time_s:.1f} s)")
+
+    def save_log(self, path):
+        """The log as .npz (keys as in `log`, plus mode_names)."""
+        np.savez_compressed(path, mode_names=np.array(self.mode_names), **self.log)
+
+
+def plot_trial(result: TrialResult, path, title=""):
+    """The paper's execution figure: pose, wrench, progress and phase over time."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    log = result.log
+    t = log["t"]
+    fig, axes = plt.subplots(5, 1, figsize=(9, 11), sharex=True)
+    p0 = log["p_WE"][0]
+    for k, name in enumerate("xyz"):
+        axes[0].plot(t, 1000 * (log["p_WE"][:, k] - p0[k]), label=name)
+    axes[0].set_ylabel("position - start [mm]")
+    for k, name in enumerate(["rx", "ry", "rz"]):
+        axes[1].plot(t, np.degrees(log["rpy_WE"][:, k]), label=name)
+    axes[1].set_ylabel("orientation (rpy) [deg]")
+    for k, name in enumerate(["fx", "fy", "fz"]):
+        axes[2].plot(t, log["wrench_E"][:, 3 + k], label=name)
+    axes[2].set_ylabel("force in E [N]")
+    for k, name in enumerate(["tx", "ty", "tz"]):
+        axes[3].plot(t, log["wrench_E"][:, k], label=name)
+    axes[3].set_ylabel("torque in E [Nm]")
+    ax = axes[4]
+    ax.plot(t, log["theta"], color="k", label="progress theta")
+    ax.set_ylabel("progress theta")
+    ax2 = ax.twinx()
+    ax2.step(t, log["mode"], where="post", color="tab:red", alpha=0.6, label="mode")
+    ax2.set_yticks(range(len(result.mode_names)))
+    ax2.set_yticklabels(result.mode_names, fontsize=7)
+    ax.set_xlabel("time [s]")
+    for a in axes[:4]:
+        a.legend(loc="upper right", fontsize=8, ncol=3)
+        a.grid(alpha=0.3)
+    ax.grid(alpha=0.3)
+    fig.suptitle(title or result.summary()[:110], fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
