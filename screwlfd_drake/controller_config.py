@@ -88,9 +88,14 @@ class ReleaseProbingConfig:
     # All ours: the paper says "every short period", "small circular dither".
     period_s: float = 1.0          # one probe starts every period ...
     window_s: float = 0.5          # ... and dithers this long
-    radius_m: float = 0.0005       # dither circle radius, orthogonal to the axis
+    # The dither circle passes through the nominal pose, so it reaches 2 r
+    # from it. The 6D admittance's lateral stiffness (K = 1000 N/m) caps the
+    # force a blocked dither builds at about K x (2 r - clearance): 2.5 N for
+    # r = 1.5 mm in a 0.5 mm gap, L = 0.25 with kF_perp = 0.1, while a free
+    # tool reads L ~ 0; the threshold sits between. Tune on the station.
+    radius_m: float = 0.0015
     frequency_hz: float = 4.0      # dither revolutions per second
-    load_threshold: float = 0.5    # released when median |L| over a window is below
+    load_threshold: float = 0.1    # released when median |L| over a window is below
 
 
 @dataclass
