@@ -45,7 +45,7 @@ class ScrewFitConfig:
     weight_translation: float = 1.0   # screw_fitting.weight_translation (w_T)
     loss: str = "huber"               # screw_fitting.loss ("huber" or "l2")
     huber_delta: float = 0.002        # ours: |weighted residual| where Huber turns linear
-    resample_points: int = 200        # ours: samples after uniform-progress resampling
+    resample_points: int = 100        # ours: samples after uniform-progress resampling
     # Ours: a segment whose accumulated rotation is below this is a pure translation.
     pure_translation_rotation_deg: float = 5.0
     solver: str = "snopt"             # snopt | ipopt | nlopt
