@@ -42,6 +42,11 @@ class Phase(NamedTuple):
     end_reason: EndReason = EndReason.NONE
     mark: float = math.nan       # when the forward DMP was first seen done
 
+    def __deepcopy__(self, memo):
+        # Drake clones abstract state by deepcopy twice a tick; an immutable
+        # tuple of numbers can be shared instead (saves ~60 us a tick).
+        return self
+
 
 class SkillSupervisor(LeafSystem):
     """Sequences DMP, contact, alignment and spiral, primitives, regrasp and release.
