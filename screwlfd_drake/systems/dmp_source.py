@@ -24,8 +24,17 @@ class DmpSource(LeafSystem):
       its state, and the next enable starts it afresh.
     - X_WE_start: RigidTransform, read only on the starting tick (no
       feedthrough, so it may be wired to the pose command it feeds).
-    - X_WE_desired: the DMP's pose, `dmp.pose(state)`.
-    - done: 1-vector, 1 once the rollout has run for `dmp.duration` seconds.
+    - X_WE_desired: the DMP's pose, `dmp.pose(state)`, moved on along the
+      approach axis once the DMP has ended (see below).
+    - done: 1-vector, 1 once the rollout has run for `dmp.duration` seconds
+      and any guarded approach has gone its whole distance.
+
+    Guarded approach (forward DMP): a DMP learned up to the demonstrated
+    contact ends where the surface was in the demonstration; a fixture that
+    sits lower is never touched. With `approach_axis_E` given, after
+    `dmp.duration` the pose keeps moving along that EE axis at
+    `approach_speed_m_s`, up to `approach_max_m`, so contact can still be
+    found; the supervisor stops the DMP at contact.
 
     `dmp` is any object with the pure API of `screwlfd_drake.learning.dmp`:
     `initial_state(p0, quat0) -> array`, `step(state, dt, goal_p=None,
@@ -33,25 +42,33 @@ class DmpSource(LeafSystem):
     `duration`. Its state lives in this system's discrete state.
     """
 
-    def __init__(self, dmp, period_s=1e-3):
+    def __init__(self, dmp, period_s=1e-3, approach_axis_E=None, approach_speed_m_s=0.005,
+                 approach_max_m=0.02):
         super().__init__()
         self._dmp = dmp
         self._dt = period_s
         self._duration = float(dmp.duration)
+        if approach_axis_E is None:
+            self._axis, self._approach_step, self._approach_max = np.zeros(3), 0.0, 0.0
+        else:
+            axis = np.asarray(approach_axis_E, float)
+            self._axis = axis / np.linalg.norm(axis)
+            self._approach_step = approach_speed_m_s * period_s
+            self._approach_max = approach_max_m
         initial = np.asarray(dmp.initial_state(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0])), float)
         self._enable = self.DeclareVectorInputPort("enable", 1)
         self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
-        self._clock = self.DeclareDiscreteState(2)  # [running, elapsed s]
+        self._clock = self.DeclareDiscreteState(3)  # [running, elapsed s, approach m]
         self._dmp_state = self.DeclareDiscreteState(initial)
         self._done = self.DeclareDiscreteState(1)
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_pose,
-            {self.discrete_state_ticket(self._dmp_state)})
+            {self.discrete_state_ticket(self._dmp_state), self.discrete_state_ticket(self._clock)})
         self.DeclareStateOutputPort("done", self._done)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        running, elapsed = context.get_discrete_state(self._clock).get_value()
+        running, elapsed, approach = context.get_discrete_state(self._clock).get_value()
         if self._enable.Eval(context)[0] < 0.5:
             if running:
                 state.get_mutable_vector(self._clock).SetAtIndex(0, 0.0)
@@ -59,13 +76,20 @@ class DmpSource(LeafSystem):
         if not running:
             X = self._start.Eval(context)
             x = self._dmp.initial_state(X.translation(), X.rotation().ToQuaternion().wxyz())
-            elapsed = 0.0
+            elapsed, approach = 0.0, 0.0
         else:
             x = self._dmp.step(context.get_discrete_state(self._dmp_state).get_value(), self._dt)
             elapsed += self._dt
+            if elapsed > self._duration:
+                approach = min(approach + self._approach_step, self._approach_max)
         state.get_mutable_vector(self._dmp_state).SetFromVector(x)
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, elapsed])
-        state.get_mutable_vector(self._done).SetAtIndex(0, float(elapsed >= self._duration - 1e-9))
+        state.get_mutable_vector(self._clock).SetFromVector([1.0, elapsed, approach])
+        ended = elapsed >= self._duration - 1e-9 and approach >= self._approach_max
+        state.get_mutable_vector(self._done).SetAtIndex(0, float(ended))
 
     def _calc_pose(self, context, output):
-        output.set_value(self._dmp.pose(context.get_discrete_state(self._dmp_state).get_value()))
+        X = self._dmp.pose(context.get_discrete_state(self._dmp_state).get_value())
+        approach = context.get_discrete_state(self._clock).GetAtIndex(2)
+        if approach > 0.0:
+            X = RigidTransform(X.rotation(), X.translation() + X.rotation().matrix() @ (self._axis * approach))
+        output.set_value(X)

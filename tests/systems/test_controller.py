@@ -74,7 +74,8 @@ class Run:
             mode = SkillMode(int(self.out("mode")))
             self.t.append(t)
             self.modes.append(mode)
-            self.commands.append(self.controller.GetOutputPort("X_WE_command").Eval(self.cc))
+            # A copy: Eval returns the port's cached value, which the next step reuses.
+            self.commands.append(RigidTransform(self.controller.GetOutputPort("X_WE_command").Eval(self.cc)))
             self.heights.append(self.measured()[2])
             if stop_when_ended and mode in (SkillMode.DONE, SkillMode.SAFE_HOLD, SkillMode.TIMEOUT):
                 break

@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
@@ -69,3 +71,37 @@ def test_disable_holds_and_reenable_restarts_from_the_new_start():
     advance_ticks(simulator, 1)
     assert np.allclose(desired(system, context).translation(), [1.0, 1.0, 1.0])
     assert value(system, context, "done") == 0.0
+
+
+def test_guarded_approach_continues_along_the_axis_after_the_dmp():
+    system = DmpSource(FakeDmp(), approach_axis_E=(0, 0, 2.0), approach_speed_m_s=0.01,
+                       approach_max_m=0.003)
+    simulator, context = simulator_for(system)
+    system.GetInputPort("enable").FixValue(context, [1])
+    start = pose((0.0, 0.3, 0.0), (0.2, 0.1, 0.5))
+    system.GetInputPort("X_WE_start").FixValue(context, start)
+    advance_ticks(simulator, 501)  # the DMP's 0.5 s
+    end = RigidTransform(desired(system, context))  # a copy: the port's value is reused
+    advance_ticks(simulator, 100)  # 1 mm further along E's z
+    X = desired(system, context)
+    z_E = start.rotation().matrix()[:, 2]
+    assert np.allclose(X.translation(), end.translation() + 0.1 * 0.1 * np.array([1, 0, 0]) + 0.001 * z_E)
+    assert value(system, context, "done") == 0.0
+    advance_ticks(simulator, 300)
+    assert value(system, context, "done") == 1.0
+
+
+def test_with_the_learned_cartesian_dmp():
+    from screwlfd_drake.learning.dmp import CartesianDmp
+    t = np.linspace(0.0, 1.0, 1001)
+    p = np.outer(t, [0.0, 0.0, -0.1]) + [0.3, 0.0, 0.4]
+    quat = np.tile([0.0, 1.0, 0.0, 0.0], (len(t), 1))
+    dmp = CartesianDmp.learn(t, p, quat)
+    system = DmpSource(dmp)
+    simulator, context = simulator_for(system)
+    system.GetInputPort("enable").FixValue(context, [1])
+    start = pose((math.pi, 0.0, 0.0), (0.3, 0.0, 0.4))
+    system.GetInputPort("X_WE_start").FixValue(context, start)
+    advance_ticks(simulator, 1001)
+    assert value(system, context, "done") == 1.0
+    assert np.allclose(desired(system, context).translation(), [0.3, 0.0, 0.3], atol=2e-3)

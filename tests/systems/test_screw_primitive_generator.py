@@ -56,7 +56,7 @@ def test_translation_pose_moves_along_the_direction_in_the_start_frame():
 
 def test_start_pose_is_latched_on_epoch_change_only():
     system, simulator, context, fix = make(0, 0.5)
-    before = desired(system, context)
+    before = RigidTransform(desired(system, context))  # a copy: the port's value is reused
     fix["X_WE_start"].FixValue(context, RigidTransform())
     advance_ticks(simulator, 5)
     assert_pose_close(desired(system, context), before)
