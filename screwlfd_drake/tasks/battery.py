@@ -1,0 +1,68 @@
+"""Battery insertion on the station: the fixture of fixtures/battery.py as a Task.
+
+O is the bed's frame F (on the cavity floor, x along the cavity towards the
+spring, z up). The cell is held from above with E on its top half: E's z
+along -z_B, E's y (finger motion) across the cell, the fingertips 2 mm above
+the cell's mid-height, so that they clear the 10 mm walls while it is
+seated. Success as fixtures/battery.py defines it: forward, at least 75 % of
+the cell's left surface inside the bed; reverse, the cell fully extracted.
+"""
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+
+from screwlfd_drake.fixtures.battery import GEOMETRY, X_FB_seated, add_battery_fixture
+from screwlfd_drake.tasks.base import Task
+
+E_IN_B = np.array([0.0, 0.0, 0.007])
+# A forward run starts with the cell tilted positive end up over the channel.
+START_TILT_DEG = 20.0
+START_HEIGHT = 0.06
+
+
+def X_BE():
+    return RigidTransform(RotationMatrix.MakeXRotation(np.pi), E_IN_B)
+
+
+class BatteryTask(Task):
+    name = "battery"
+    wrench_limits = {"battery": {"force_limit_N": 25.0, "torque_limit_Nm": 3.0,
+                                 "tz_limit_Nm": 10.0}}
+    grasp_width = GEOMETRY.cell_size[1]
+    approach_height = START_HEIGHT
+
+    def add_to_plant(self, plant, X_WO, props=None):
+        """The bed at X_WO and the free cell; the models carry their own contact
+        properties (the cell collides through spheres, see models/battery)."""
+        self.fixture = add_battery_fixture(plant, X_WO, Parser(plant))
+
+    def held_bodies(self, plant):
+        return [plant.GetBodyByName("battery")]
+
+    def grasp_poses(self):
+        return [X_BE().inverse()]
+
+    def X_OB_start(self, reverse=False):
+        if reverse:
+            return X_FB_seated()
+        L, _, h = GEOMETRY.cell_size
+        R = RotationMatrix.MakeYRotation(np.deg2rad(START_TILT_DEG))
+        corner = np.array([0.010, 0.0, self.approach_height])
+        return RigidTransform(R, corner - R @ np.array([L / 2, 0.0, -h / 2]))
+
+    def X_OE_start(self, reverse=False):
+        return self.X_OB_start(reverse) @ X_BE()
+
+    def set_initial_state(self, plant, plant_context, reverse=False):
+        """Reverse: the seated cell pushes the spring plate back; forward: plate at rest."""
+        g = GEOMETRY
+        seated_end = g.positive_wall_x + g.cell_size[0]
+        self.fixture.spring.set_translation(plant_context,
+                                            seated_end - g.plate_rest_x if reverse else 0.0)
+
+    def forward_success(self, plant, plant_context):
+        return bool(self.fixture.inserted(plant, plant_context))
+
+    def reverse_success(self, plant, plant_context):
+        return bool(self.fixture.extracted(plant, plant_context))

@@ -1,0 +1,79 @@
+"""Screw driving on the station: the fixture of fixtures/screw.py as a Task.
+
+O is the block's frame H (top face, on the hole axis, z up, out of the
+hole). The screw is pre-inserted: a trial starts in contact, the hand
+grasping the knurled head with E on the head's axis 7 mm above its
+underside, E's z pointing down the axis. Because the wrist cannot turn a
+full revolution the hand regrasps: `grasp_poses` are one weld per
+`GRASP_STEP_DEG` around the axis (the station activates the one nearest to
+where the hand is). `threads_remaining` (1 to 3 in evaluation, 2 in the
+demonstration) is part of the randomization.
+
+Success as fixtures/screw.py defines it: forward, the joint at the
+tightening stop; reverse, backed out to the final thread.
+"""
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+
+from screwlfd_drake.fixtures.screw import ENGAGED_TURNS, HEAD_RADIUS, add_screw_fixture
+from screwlfd_drake.tasks.base import Task, X_E_down
+
+E_ABOVE_S = 0.007            # E on the axis, fingertips 2 mm above the underside
+GRASP_STEP_DEG = 15.0
+DEMO_THREADS = 2.0           # parameters.yaml tasks.screw.threads_remaining_demo
+EVAL_THREADS = (1.0, 3.0)    # tasks.screw.threads_remaining_eval
+
+
+def X_SE(grasp_angle=0.0):
+    """E grasping the head, turned by grasp_angle about the screw's axis."""
+    return RigidTransform(RotationMatrix.MakeZRotation(grasp_angle) @ X_E_down(), [0, 0, E_ABOVE_S])
+
+
+class ScrewTask(Task):
+    name = "screw"
+    wrench_limits = {"screw": {"force_limit_N": 25.0, "torque_limit_Nm": 3.0,
+                               "tz_limit_Nm": 10.0}}
+    grasp_width = 2 * HEAD_RADIUS
+
+    def __init__(self, threads_remaining=DEMO_THREADS, reverse_threads_remaining=0.0):
+        self.threads_remaining = float(threads_remaining)
+        self.reverse_threads_remaining = float(reverse_threads_remaining)
+
+    def randomize(self, rng):
+        """The true block pose, and threads remaining drawn from the evaluation range."""
+        self.threads_remaining = float(rng.uniform(*EVAL_THREADS))
+        return super().randomize(rng)
+
+    def add_to_plant(self, plant, X_WO, props=None):
+        self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining,
+                                         ENGAGED_TURNS, Parser(plant))
+
+    def held_bodies(self, plant):
+        return [plant.GetBodyByName("screw")]
+
+    def grasp_poses(self):
+        steps = int(round(360.0 / GRASP_STEP_DEG))
+        return [X_SE(np.deg2rad(GRASP_STEP_DEG) * k).inverse() for k in range(steps)]
+
+    def start_threads(self, reverse=False):
+        return self.reverse_threads_remaining if reverse else self.threads_remaining
+
+    def X_OS(self, threads):
+        """The screw frame S at `threads` remaining: turned 2 pi per thread, raised a pitch."""
+        pitch = 0.00125 if not hasattr(self, "fixture") else self.fixture.pitch
+        return RigidTransform(RotationMatrix.MakeZRotation(2 * np.pi * threads),
+                              [0, 0, pitch * threads])
+
+    def X_OE_start(self, reverse=False):
+        return self.X_OS(self.start_threads(reverse)) @ X_SE()
+
+    def set_initial_state(self, plant, plant_context, reverse=False):
+        self.fixture.set_threads_remaining(plant, plant_context, self.start_threads(reverse))
+
+    def forward_success(self, plant, plant_context):
+        return bool(self.fixture.tightened(plant, plant_context))
+
+    def reverse_success(self, plant, plant_context):
+        return bool(self.fixture.backed_out(plant, plant_context))

@@ -1,0 +1,40 @@
+"""ScrewTask: grasp candidates around the axis, start poses, randomized threads."""
+
+import numpy as np
+import pytest
+
+from screwlfd_drake.fixtures.demo_recorder import set_start_state
+from screwlfd_drake.station.sim_station import build_sim_station
+from screwlfd_drake.tasks.screw import GRASP_STEP_DEG, ScrewTask
+
+
+def test_grasp_candidates_go_round_the_axis():
+    poses = ScrewTask().grasp_poses()
+    assert len(poses) == round(360 / GRASP_STEP_DEG)
+    for k in (1, 5):
+        relative = poses[0].inverse() @ poses[k]
+        angle = relative.rotation().ToAngleAxis().angle()
+        assert angle == pytest.approx(np.deg2rad(GRASP_STEP_DEG * k))
+        np.testing.assert_allclose(relative.translation(), 0.0, atol=1e-12)
+
+
+def test_randomize_draws_threads_in_the_evaluation_range():
+    task = ScrewTask()
+    draws = [task.randomize(np.random.default_rng(s)) and task.threads_remaining for s in range(20)]
+    assert min(draws) >= 1.0 and max(draws) <= 3.0 and np.std(draws) > 0.2
+
+
+@pytest.mark.parametrize("threads", [1.0, 2.0, 2.5])
+def test_station_starts_grasping_the_head(threads):
+    task = ScrewTask(threads_remaining=threads)
+    station = build_sim_station(task)
+    context = station.diagram.CreateDefaultContext()
+    set_start_state(station, context)
+    plant, pc = station.plant, station.plant_context(context)
+    assert task.fixture.threads_remaining(plant, pc) == pytest.approx(threads)
+    (active,) = station.grasp.active(pc)
+    X_EH = plant.CalcRelativeTransform(pc, station.panda.frame_E, task.fixture.screw.body_frame())
+    np.testing.assert_allclose((active.X_EH.inverse() @ X_EH).GetAsMatrix4(), np.eye(4), atol=2e-5)
+    assert not task.forward_success(plant, pc)
+    task.fixture.set_threads_remaining(plant, pc, 0.0)
+    assert task.forward_success(plant, pc) and not task.reverse_success(plant, pc)
