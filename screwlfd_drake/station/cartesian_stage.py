@@ -16,13 +16,12 @@ from screwlfd_drake.station.panda import make_control_plant
 def make_pose_to_joint_stage(q0, time_step=1e-3, X_WBase=None):
     """Diagram: in `X_WE_command` (abstract RigidTransform), out `panda.position` (7).
 
-    Returns (diagram, integrator). The integrator's default state is q0;
-    to restart elsewhere call `integrator.SetPositions(
-    integrator.GetMyMutableContextFromRoot(root_context), q)`.
+    Returns (diagram, integrator). Before simulating, start the integrator
+    where the arm is: `integrator.SetPositions(
+    integrator.GetMyMutableContextFromRoot(root_context), q0)`.
     """
     from pydrake.math import RigidTransform
     plant, frame_E = make_control_plant(X_WBase or RigidTransform())
-    plant.SetDefaultPositions(np.asarray(q0))
     params = DifferentialInverseKinematicsParameters(plant.num_positions(), plant.num_velocities())
     params.set_joint_position_limits((plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
     v = plant.GetVelocityUpperLimits()

@@ -39,7 +39,8 @@ class StationConfig:
     # Moderate so that contact in series with the 6D admittance of the
     # controller stays stable at 1 ms.
     point_contact_stiffness: float = 3.0e4  # N/m
-    hunt_crossley_dissipation: float = 5.0  # s/m
+    hunt_crossley_dissipation: float = 5.0  # s/m (TAMSI, Lagged, Similar)
+    relaxation_time: float = 0.01           # s (SAP's contact dissipation)
     friction: float = 0.3
     # Stiff implicit joint PD standing in for Franka's joint controller.
     # Arm gravity is switched off (Franka compensates it internally).

@@ -48,6 +48,7 @@ class SimStation:
     X_WO: RigidTransform     # the true fixture pose
     reverse: bool
     meshcat: object = None
+    visualizer: object = None
 
     def set_initial_state(self, root_context):
         """Arm at q0, fingers closed, held object in the hand, fixtures set."""
@@ -85,7 +86,8 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     # F/T sensor feels it.
     plant.set_gravity_enabled(panda.arm, False)
     props = contact_properties(config.point_contact_stiffness,
-                               config.hunt_crossley_dissipation, config.friction)
+                               config.hunt_crossley_dissipation, config.friction,
+                               config.relaxation_time)
     task.add_to_plant(plant, X_WO, props)
     grasp = GraspManager(plant, panda.frame_E)
     held = task.held_bodies(plant)
@@ -129,10 +131,11 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     inner.ExportOutput(ft.get_output_port(), "wrench_E_measured")
     if disturbance_port:
         inner.ExportInput(plant.get_applied_spatial_force_input_port(), "tool.applied_spatial_force")
+    visualizer = None
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
-        MeshcatVisualizer.AddToBuilder(inner, scene_graph, meshcat,
-                                       MeshcatVisualizerParams(role=Role.kIllustration))
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            inner, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
     diagram = inner.Build()
     diagram.set_name("sim_station")
 
@@ -140,7 +143,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     X_WE0 = task.initial_X_WE(X_WO, reverse)
     q0 = solve_ik(control_plant, frame_E, X_WE0, Q_HOME)
     station = SimStation(diagram, plant, scene_graph, task, panda, grasp, ft, q0, X_WE0, X_WO,
-                         reverse, meshcat)
+                         reverse, meshcat, visualizer)
     if builder is not None:
         builder.AddSystem(diagram)
     return station

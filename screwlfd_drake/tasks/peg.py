@@ -5,6 +5,7 @@ frame P on E (P's z along the peg, towards its tip); the tip is 30 mm beyond E.
 """
 
 import numpy as np
+from pydrake.geometry import Sphere
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import SpatialInertia, UnitInertia
 
@@ -18,7 +19,7 @@ CLEARANCE = 0.001           # parameters.yaml tasks.peg.clearance_m
 DEPTH = 0.025               # tasks.peg.max_depth_m
 SUCCESS_DEPTH = 0.023       # tasks.peg.success_depth_m
 WALL, FLOOR = 0.015, 0.01
-CHAMFER = 0.0015
+EDGE_RADIUS = 0.0015
 
 
 class PegTask(Task):
@@ -42,7 +43,17 @@ class PegTask(Task):
         self._peg = plant.AddRigidBody("peg", peg, SpatialInertia(
             PEG_MASS, np.zeros(3), UnitInertia.SolidBox(PEG_SIDE, PEG_SIDE, PEG_LENGTH)))
         add_box(plant, self._peg, "peg", (PEG_SIDE, PEG_SIDE, PEG_LENGTH), (0, 0, 0), props,
-                np.array([0.85, 0.45, 0.1, 1.0]))
+                np.array([0.85, 0.45, 0.1, 1.0]), collide=False)
+        # The peg collides as spheres along its four lower edges, tangent to
+        # its faces: a flat box face on a box floor makes point contact jump
+        # between corners, spheres give steady contacts and a rounded edge
+        # (a small chamfer) at the tip.
+        r = EDGE_RADIUS
+        c = PEG_SIDE / 2 - r
+        for k, z in enumerate(np.linspace(TIP_IN_P - r, TIP_IN_P - 0.028, 4)):
+            for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+                plant.RegisterCollisionGeometry(self._peg, RigidTransform([sx * c, sy * c, z]),
+                                                Sphere(r), f"edge_{sx:+d}{sy:+d}_{k}", props)
         self._hole = body
 
     def held_bodies(self, plant):

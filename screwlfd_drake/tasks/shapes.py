@@ -5,10 +5,14 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import CoulombFriction
 
 
-def contact_properties(stiffness, dissipation, friction) -> ProximityProperties:
+def contact_properties(stiffness, dissipation, friction, relaxation_time=None) -> ProximityProperties:
+    """Point contact material; SAP reads `relaxation_time`, TAMSI and the
+    Lagged/Similar approximations `dissipation` (Hunt-Crossley)."""
     props = ProximityProperties()
     AddContactMaterial(dissipation=dissipation, point_stiffness=stiffness,
                        friction=CoulombFriction(friction, friction), properties=props)
+    if relaxation_time is not None:
+        props.AddProperty("material", "relaxation_time", relaxation_time)
     return props
 
 

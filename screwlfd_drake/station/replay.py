@@ -1,0 +1,20 @@
+"""Meshcat on localhost with recording, written out as a standalone HTML replay."""
+
+from pathlib import Path
+
+
+def make_meshcat():
+    """A Meshcat server bound to localhost (never to other interfaces)."""
+    from pydrake.geometry import Meshcat, MeshcatParams
+    params = MeshcatParams()
+    params.host = "localhost"
+    return Meshcat(params)
+
+
+def write_html_replay(meshcat, visualizer, path):
+    """Publishes the visualizer's recording and writes Meshcat's static HTML, atomically."""
+    from screwlfd_drake.demonstration import atomic_write
+    visualizer.StopRecording()
+    visualizer.PublishRecording()
+    html = meshcat.StaticHtml()
+    atomic_write(Path(path), lambda f: f.write(html))

@@ -1,0 +1,122 @@
+"""Lock: a pre-grasped key, a plug with a keyway turning in a fixed housing.
+
+O is the keyway's entrance centre, z out of the keyway; the plug turns about
+O's z, from 0 (locked) to OPEN_ANGLE, where a joint limit stops it. The
+keyway is 2.4 x 10.4 mm for a 2 x 10 mm blade (0.4 mm clearance, under the
+paper's 0.5 mm). The key's frame K sits on E (z along the blade, towards
+its tip); the bow is held, the blade starts 10 mm beyond E. The key is fully
+in when its bow rests on the plug (depth 25 mm).
+"""
+
+import numpy as np
+from pydrake.geometry import Sphere
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.tree import (PdControllerGains, RevoluteJoint,
+                                    SpatialInertia, UnitInertia)
+
+from screwlfd_drake.tasks.base import Task, X_E_down
+from screwlfd_drake.tasks.lock_latch import LockLatch
+from screwlfd_drake.tasks.shapes import add_box
+
+BLADE = (0.002, 0.010, 0.025)        # thickness (x), width (y), length (z)
+BOW = (0.020, 0.004, 0.020)
+CLEARANCE = 0.0004
+KEY_MASS = 0.1
+TIP_IN_K = BOW[2] / 2 + BLADE[2]
+FULL_DEPTH = BLADE[2]
+KEYWAY_DEPTH = BLADE[2] + 0.0005
+PLUG_WALL = 0.004
+OPEN_ANGLE = np.pi / 2
+# Plug PD: holds the plug shut up to the effort limit while latched.
+PLUG_KP, PLUG_KD, PLUG_EFFORT = 20.0, 0.05, 2.0
+RETURN_SPRING = 0.01                 # Nm/rad while free
+ANGLE_TOLERANCE = np.deg2rad(3)
+
+
+class LockTask(Task):
+    name = "lock"
+    wrench_limits = {
+        "lock_insertion": {"force_limit_N": 25.0, "torque_limit_Nm": 2.0, "tz_limit_Nm": 0.6},
+        "lock_rotation": {"force_limit_N": 25.0, "torque_limit_Nm": 2.0, "tz_limit_Nm": 0.6}}
+    grasp_width = BOW[1]
+
+    def add_to_plant(self, plant, X_WO, props):
+        lock = plant.AddModelInstance("lock")
+        housing = plant.AddRigidBody("lock_housing", lock, SpatialInertia(
+            1.0, np.zeros(3), UnitInertia.SolidBox(0.04, 0.04, 0.04)))
+        plant.WeldFrames(plant.world_frame(), housing.body_frame(), X_WO)
+        brass = np.array([0.8, 0.65, 0.25, 1.0])
+        add_box(plant, housing, "housing", (0.05, 0.05, 0.035), (0, 0, -0.0185), props,
+                np.array([0.5, 0.5, 0.55, 0.4]), collide=False)
+        plug = plant.AddRigidBody("lock_plug", lock, SpatialInertia(
+            0.2, np.zeros(3), UnitInertia.SolidCylinder(0.015, 0.03, [0, 0, 1])))
+        joint = plant.AddJoint(RevoluteJoint("lock_plug", housing.body_frame(), plug.body_frame(),
+                                             [0, 0, 1], 0.0))
+        joint.set_position_limits([0.0], [OPEN_ANGLE])
+        actuator = plant.AddJointActuator("lock_plug", joint, PLUG_EFFORT)
+        actuator.set_controller_gains(PdControllerGains(p=PLUG_KP, d=PLUG_KD))
+        sx, sy = BLADE[0] + CLEARANCE, BLADE[1] + CLEARANCE
+        w, z = PLUG_WALL, -KEYWAY_DEPTH / 2
+        for s in (1, -1):
+            add_box(plant, plug, f"plug_x{s:+d}", (w, sy + 2 * w, KEYWAY_DEPTH),
+                    (s * (sx + w) / 2, 0, z), props, brass)
+            add_box(plant, plug, f"plug_y{s:+d}", (sx, w, KEYWAY_DEPTH), (0, s * (sy + w) / 2, z),
+                    props, brass)
+        add_box(plant, plug, "plug_floor", (sx + 2 * w, sy + 2 * w, w),
+                (0, 0, -KEYWAY_DEPTH - w / 2), props, brass)
+        key = plant.AddModelInstance("key")
+        self._key = plant.AddRigidBody("key", key, SpatialInertia(
+            KEY_MASS, np.zeros(3), UnitInertia.SolidBox(*BOW)))
+        silver = np.array([0.75, 0.75, 0.8, 1.0])
+        add_box(plant, self._key, "key_bow", BOW, (0, 0, 0), props, silver)
+        blade_center = (0, 0, BOW[2] / 2 + BLADE[2] / 2)
+        add_box(plant, self._key, "key_blade", BLADE, blade_center, props, silver, collide=False)
+        # The blade collides as rows of spheres along its edges: box-box point
+        # contact between a 2 mm blade and the keyway walls picks wrong normals
+        # once a corner is in, sphere-box contact does not.
+        r = BLADE[0] / 2
+        for side in (1, -1):
+            for k, z in enumerate(np.linspace(BOW[2] / 2 + r, TIP_IN_K - r, 4)):
+                X = RigidTransform([0, side * (BLADE[1] / 2 - r), z])
+                plant.RegisterCollisionGeometry(self._key, X, Sphere(r), f"blade_{side:+d}_{k}", props)
+        self._lock = lock
+
+    def held_bodies(self, plant):
+        return [plant.GetBodyByName("key")]
+
+    def grasp_poses(self):
+        return [RigidTransform()]
+
+    def add_systems(self, builder, plant):
+        latch = builder.AddSystem(LockLatch(plant.GetBodyByName("lock_housing"),
+                                            plant.GetBodyByName("key"), [0, 0, TIP_IN_K],
+                                            FULL_DEPTH - 0.001, PLUG_KP, RETURN_SPRING))
+        builder.Connect(plant.get_body_poses_output_port(), latch.GetInputPort("body_poses"))
+        builder.Connect(plant.get_state_output_port(self._lock), latch.GetInputPort("plug_state"))
+        builder.Connect(latch.get_output_port(), plant.get_desired_state_input_port(self._lock))
+        self.latch = latch
+
+    def X_OE_start(self, reverse=False):
+        if reverse:
+            return RigidTransform(RotationMatrix.MakeZRotation(OPEN_ANGLE) @ X_E_down(),
+                                  [0, 0, TIP_IN_K - FULL_DEPTH])
+        return RigidTransform(X_E_down(), [0, 0, self.approach_height + TIP_IN_K])
+
+    def set_initial_state(self, plant, plant_context, reverse=False):
+        plant.GetJointByName("lock_plug").set_angle(plant_context, OPEN_ANGLE if reverse else 0.0)
+
+    def angle(self, plant, plant_context):
+        return plant.GetJointByName("lock_plug").get_angle(plant_context)
+
+    def key_depth(self, plant, plant_context):
+        X_OK = plant.CalcRelativeTransform(plant_context,
+                                           plant.GetBodyByName("lock_housing").body_frame(),
+                                           plant.GetBodyByName("key").body_frame())
+        return -(X_OK @ np.array([0, 0, TIP_IN_K]))[2]
+
+    def forward_success(self, plant, plant_context):
+        return bool(self.angle(plant, plant_context) >= OPEN_ANGLE - ANGLE_TOLERANCE)
+
+    def reverse_success(self, plant, plant_context):
+        return bool(self.angle(plant, plant_context) <= ANGLE_TOLERANCE
+                    and self.key_depth(plant, plant_context) < -0.002)

@@ -1,0 +1,106 @@
+"""What the teacher does, phase by phase, for each task (seeded variations).
+
+Poses are X_OE in the fixture frame O (entrance centre, z out of the hole).
+A phase moves from its anchor (the desired pose when it began) towards
+`target(anchor)`; a guarded phase moves at constant speed and ends early
+once the teacher feels contact; a press phase keeps an axial force instead
+of a fixed depth, as a person leaning on the tool does.
+"""
+
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
+from screwlfd_drake.tasks.base import X_E_down
+
+CONTACT_N = 2.5   # parameters.yaml contact_detection.force_threshold_N
+
+
+@dataclass
+class Phase:
+    name: str
+    duration: float
+    target: Optional[Callable] = None    # anchor X_OE -> end X_OE; None holds
+    skew: float = 1.0
+    press_N: float = 0.0                 # > 0: keep this axial force
+    until_contact_N: float = 0.0         # > 0: guarded move, ends on |F| >= this
+    segment_start: bool = False          # ground truth: a contact segment starts here
+    # (a guarded phase's end is the ground-truth contact onset and the first
+    # segment's start)
+
+
+def X_OE_tip(tip_in_E, x=0.0, y=0.0, height=0.0, yaw=0.0):
+    """E such that the held object's tip is at (x, y, height) in O, pointing down O's z."""
+    return RigidTransform(X_E_down(yaw), [x, y, height + tip_in_E])
+
+
+def with_xy(x, y):
+    return lambda A: RigidTransform(A.rotation(), [x, y, A.translation()[2]])
+
+
+def turned(angle):
+    return lambda A: RigidTransform(RotationMatrix.MakeZRotation(angle) @ A.rotation(),
+                                    RotationMatrix.MakeZRotation(angle) @ A.translation())
+
+
+def _approach(rng, tip, x, y, height):
+    """Reach to above the entrance with a miss, correct it, pause."""
+    miss = rng.normal(0.0, 0.0015, 2)
+    return [
+        Phase("approach", rng.uniform(1.8, 2.6),
+              lambda A: X_OE_tip(tip, x + miss[0], y + miss[1], height), skew=rng.uniform(0.6, 0.9)),
+        Phase("correct", rng.uniform(0.3, 0.5), lambda A: X_OE_tip(tip, x, y, height),
+              skew=rng.uniform(0.8, 1.2)),
+        Phase("dwell", rng.uniform(0.2, 0.5)),
+    ]
+
+
+def _touch_and_slide(rng, tip, height, offset_axis, press_N):
+    speed = rng.uniform(0.008, 0.012)
+    return [
+        Phase("touch", (height + 0.005) / speed,
+              lambda A: RigidTransform(A.rotation(), A.translation() - [0, 0, height + 0.005]),
+              until_contact_N=CONTACT_N),
+        Phase("slide", rng.uniform(0.6, 1.0), with_xy(0.0, 0.0), skew=rng.uniform(0.8, 1.3),
+              press_N=press_N),
+    ]
+
+
+def peg_script(task, rng):
+    from screwlfd_drake.tasks.peg import DEPTH, TIP_IN_P
+    tip = TIP_IN_P
+    # The peg lands on the rim, 3-4 mm beside the hole, then slides in.
+    miss = rng.choice([-1.0, 1.0]) * rng.uniform(0.003, 0.004)
+    axis = rng.integers(2)
+    x, y = (miss, 0.0) if axis == 0 else (0.0, miss)
+    height = rng.uniform(0.006, 0.010)
+    lean = -np.sign(miss) * 0.0006     # leaning lightly on the wall it slid in over
+    lx, ly = (lean, 0.0) if axis == 0 else (0.0, lean)
+    return (_approach(rng, tip, x, y, height)
+            + _touch_and_slide(rng, tip, height, axis, press_N=rng.uniform(3.5, 5.0))
+            + [Phase("insert", rng.uniform(1.8, 2.6), lambda A: X_OE_tip(tip, lx, ly, -DEPTH + 0.0005),
+                     skew=rng.uniform(0.7, 1.3)),
+               Phase("press", rng.uniform(0.6, 0.9), press_N=rng.uniform(5.0, 7.0)),
+               Phase("relax", rng.uniform(0.3, 0.5),
+                     lambda A: RigidTransform(A.rotation(), A.translation() + [0, 0, 0.0008]))])
+
+
+def lock_script(task, rng):
+    from screwlfd_drake.tasks.lock import FULL_DEPTH, OPEN_ANGLE, TIP_IN_K
+    tip = TIP_IN_K
+    # The blade's tip lands on the plug beside the keyway, then slides in.
+    miss = rng.choice([-1.0, 1.0]) * rng.uniform(0.0016, 0.0022)
+    height = rng.uniform(0.006, 0.010)
+    return (_approach(rng, tip, miss, 0.0, height)
+            + _touch_and_slide(rng, tip, height, 0, press_N=rng.uniform(2.5, 3.5))
+            + [Phase("insert", rng.uniform(1.5, 2.2), lambda A: X_OE_tip(tip, 0, 0, -FULL_DEPTH + 0.0005),
+                     skew=rng.uniform(0.7, 1.3)),
+               Phase("seat", rng.uniform(0.5, 0.8), press_N=rng.uniform(3.0, 4.0)),
+               Phase("turn", rng.uniform(2.0, 3.0), turned(OPEN_ANGLE + np.deg2rad(rng.uniform(3, 5))),
+                     skew=rng.uniform(0.8, 1.25), press_N=rng.uniform(2.0, 3.0), segment_start=True),
+               Phase("hold", rng.uniform(0.3, 0.5), press_N=2.0)])
+
+
+SCRIPTS = {"peg": peg_script, "lock": lock_script}
