@@ -7,10 +7,12 @@
                        │  ProgressAdmittance ◄─ axis ─┘   SkillSupervisor ─► hand.command, mode
                        └─► ContactDetector, WrenchSafety ──► SkillSupervisor
 
-`build_controller` takes the primitives in the order they run (for the
-reverse skill use `reversed_primitives`), the DMP of the free-space part
-(forward DMP for forward, the time-reversed one for reverse) and the
-controller parameters. The station connects to the exported ports:
+`build_controller_for_skill(skill, direction, config)` builds it from a
+learned Skill; `build_controller` takes the primitives in the order they
+run (for the reverse skill `Skill.reverse_primitives()`), the DMP of the
+free-space part (forward DMP for forward, the time-reversed one for
+reverse) and the controller parameters. The station connects to the
+exported ports:
 
   in  X_WE_measured      abstract RigidTransform
   in  wrench_E_measured  6-vector [tx, ty, tz, fx, fy, fz], environment on
@@ -22,6 +24,7 @@ controller parameters. The station connects to the exported ports:
       limit_reason       for logs and plots
 """
 
+import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
 from screwlfd_drake.controller_config import ControllerConfig
@@ -32,7 +35,7 @@ from screwlfd_drake.systems.modes import PoseSource
 from screwlfd_drake.systems.pose_selector import PoseSelector
 from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
 from screwlfd_drake.systems.release_prober import ReleaseProber
-from screwlfd_drake.systems.screw_primitive_generator import PrimitiveSpec, ScrewPrimitiveGenerator
+from screwlfd_drake.systems.screw_primitive_generator import ScrewPrimitiveGenerator
 from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
 from screwlfd_drake.systems.spiral_search import SpiralSearch
 from screwlfd_drake.systems.wrench_safety import WrenchSafety
@@ -40,28 +43,42 @@ from screwlfd_drake.systems.wrench_safety import WrenchSafety
 _SELECTOR_NAMES = [s.name.lower() for s in sorted(PoseSource, key=int) if s != PoseSource.HOLD]
 
 
-def reversed_primitives(primitives):
-    """The reverse skill's primitives: order reversed, twists negated.
+def build_controller_for_skill(skill, direction, config=None):
+    """The controller Diagram of a learned `learning.skill.Skill`, forward or reverse.
 
-    Negating (w, v) keeps q and h and flips s. A screw maps its own axis
-    onto itself, so the axis has the same coordinates in the primitive's end
-    frame as in its start frame: the negated primitive, started where the
-    forward one ended, needs no change of frame.
+    Forward runs skill.forward_dmp with a guarded approach along the
+    demonstrated approach axis (skill.approach_axis_E), then the primitives.
+    When the skill's alignment check found the approach blocked, the spiral
+    search first turns the tool's z axis onto the insertion direction: the
+    first primitive's direction s (its axis, for a screw), taken into the
+    world through the demonstrated contact orientation. Reverse runs the
+    negated primitives in reverse order, then skill.reverse_dmp.
     """
-    return [PrimitiveSpec(p.kind, tuple(-float(x) for x in p.s), tuple(float(x) for x in p.q),
-                          float(p.h), float(p.theta_end), float(p.duration_s))
-            for p in reversed(list(primitives))]
+    config = ControllerConfig() if config is None else config
+    if direction == "forward":
+        R_WC = skill.X_WE_contact().rotation().matrix()
+        insertion_W = R_WC @ np.asarray(skill.primitives[0].s, float)
+        return build_controller("forward", skill.primitives, skill.forward_dmp, config,
+                                needs_alignment=skill.needs_alignment,
+                                insertion_direction_W=insertion_W,
+                                approach_axis_E=skill.approach_axis_E)
+    return build_controller("reverse", skill.reverse_primitives(), skill.reverse_dmp, config)
 
 
 def build_controller(direction, primitives, dmp, config=ControllerConfig(), needs_alignment=False,
-                     insertion_direction_W=None):
+                     insertion_direction_W=None, approach_axis_E=None):
     """The controller Diagram for one direction of a skill (ports in the module docstring).
 
-    primitives: in execution order, objects with kind, s, q, h, theta_end,
-    duration_s (see PrimitiveSpec). dmp: the free-space DMP (DmpSource's
-    API). needs_alignment: forward only, run the re-alignment and spiral
-    search at contact; insertion_direction_W is then the world direction
-    the tool's z axis is turned onto (None keeps its orientation).
+    primitives: in execution order, `learning.screw_fit.Primitive`s (or
+    objects with the same fields); for the reverse skill the negated ones in
+    reverse order, `Skill.reverse_primitives()`. dmp: the free-space DMP (DmpSource's
+    API), or None for a skill without free-space motion (the forward skill
+    then starts in contact, the reverse one ends at release).
+    needs_alignment: forward only, run the re-alignment and spiral search at
+    contact; insertion_direction_W is then the world direction the tool's z
+    axis is turned onto (None keeps its orientation). approach_axis_E:
+    forward only, the EE axis of the guarded approach after the DMP ends
+    (None: no guarded approach).
     """
     if direction not in ("forward", "reverse"):
         raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -70,9 +87,9 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     b = DiagramBuilder()
     add = b.AddNamedSystem
     supervisor = add("supervisor", SkillSupervisor(
-        direction, len(primitives), needs_alignment and forward, config.regrasp, config.supervisor, dt))
+        direction, len(primitives), needs_alignment and forward, config.regrasp, config.supervisor, dt,
+        free_space=dmp is not None))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
-    dmp_source = add("dmp", DmpSource(dmp, dt))
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt))
     progress = add("progress_admittance", ProgressAdmittance(
         primitives, config.load_translation, config.load_screw, config.progress, dt))
@@ -85,12 +102,18 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     measured_inputs = [(selector, "X_WE_measured"), (generator, "X_WE_measured")]
     wrench_inputs = [(safety, "wrench_E"), (progress, "wrench_E"), (admittance, "wrench_E")]
     selected = selector.GetOutputPort("X_WE_selected")
-    for system in (dmp_source, generator):
-        b.Connect(selected, system.GetInputPort("X_WE_start"))
+    b.Connect(selected, generator.GetInputPort("X_WE_start"))
     b.Connect(selected, admittance.GetInputPort("X_WE_desired"))
+    if dmp is not None:
+        approach = config.approach
+        dmp_source = add("dmp", DmpSource(dmp, dt, approach_axis_E if forward else None,
+                                          approach.speed_m_s, approach.max_distance_m))
+        b.Connect(selected, dmp_source.GetInputPort("X_WE_start"))
+        wire(supervisor, "dmp_enable", dmp_source, "enable")
+        wire(dmp_source, "X_WE_desired", selector, "X_WE_dmp")
+        wire(dmp_source, "done", supervisor, "dmp_done")
 
     wire(supervisor, "pose_source", selector, "source")
-    wire(supervisor, "dmp_enable", dmp_source, "enable")
     wire(supervisor, "admittance_mode", admittance, "mode")
     wire(supervisor, "rewind_angle", generator, "rewind_angle")
     for system in (generator, progress):
@@ -99,10 +122,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     wire(supervisor, "progress_enable", progress, "enable")
     wire(progress, "theta", generator, "theta")
     wire(generator, "axis_E", progress, "axis_E")
-    wire(dmp_source, "X_WE_desired", selector, "X_WE_dmp")
     wire(safety, "abort", supervisor, "abort")
     wire(progress, "done", supervisor, "progress_done")
-    wire(dmp_source, "done", supervisor, "dmp_done")
     wire(generator, "rotation", supervisor, "rotation")
 
     if forward:

@@ -110,6 +110,14 @@ class RegraspConfig:
 
 
 @dataclass
+class GuardedApproachConfig:
+    """Ours: after the forward DMP ends without contact, creep on along the approach axis."""
+
+    speed_m_s: float = 0.005
+    max_distance_m: float = 0.02
+
+
+@dataclass
 class SupervisorConfig:
     timeout_s: float = 120.0
     # Ours: if the DMP ends without contact, wait this long before giving up.
@@ -130,6 +138,7 @@ class ControllerConfig:
     limits: WrenchLimits = field(default_factory=WrenchLimits)
     probing: ReleaseProbingConfig = field(default_factory=ReleaseProbingConfig)
     regrasp: RegraspConfig = field(default_factory=RegraspConfig)
+    approach: GuardedApproachConfig = field(default_factory=GuardedApproachConfig)
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
 
 

@@ -1,30 +1,11 @@
 """ScrewPrimitiveGenerator: the nominal pose T0 exp(xi theta) of the active primitive."""
 
-from dataclasses import dataclass
-
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.systems._pose import axis_angle_matrix, make_pose, pose_to_vector
-
-
-@dataclass(frozen=True)
-class PrimitiveSpec:
-    """What the generator needs of a primitive; the Skill's primitives fit too.
-
-    kind 'screw': unit axis s, point q on it, pitch h (m/rad), theta in rad;
-    kind 'translation': unit direction s, theta in metres (q, h unused).
-    s and q are in the frame of the primitive's start pose.
-    """
-
-    kind: str
-    s: tuple
-    q: tuple
-    h: float
-    theta_end: float
-    duration_s: float
 
 
 class _Axis:
@@ -80,7 +61,11 @@ class ScrewPrimitiveGenerator(LeafSystem):
       screw primitives and 0 for translations (the regrasp trigger).
 
     Primitives come from the constructor in execution order (for a reverse
-    skill: reversed and negated). Outputs depend on theta, rewind_angle and
+    skill: reversed and negated), objects with the fields of
+    `learning.screw_fit.Primitive`: kind 'screw' (unit axis s, point q on
+    it, pitch h in m/rad, theta in rad) or 'translation' (unit direction s,
+    theta in m), theta_end and duration_s, s and q in the frame of the
+    primitive's start pose. Outputs depend on theta, rewind_angle and
     X_WE_measured directly and on X_WE_start only through the latch, so the
     start input may close a loop through the pose selector.
     """

@@ -98,7 +98,10 @@ class SkillSupervisor(LeafSystem):
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
     (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
     primitive again from the new pose. From any mode: SAFE_HOLD on abort,
-    TIMEOUT after timeout_s; both hold the last pose.
+    TIMEOUT after timeout_s; both hold the last pose. `free_space` False
+    (a skill whose demonstration starts in contact, so it has no DMP): the
+    forward skill starts at PRIMITIVE 0 and the reverse one is DONE once
+    released.
 
     Every transition has a one-tick handover: the new epoch and enables are
     visible at once, so the systems that latch a start pose read it on the
@@ -108,13 +111,14 @@ class SkillSupervisor(LeafSystem):
     """
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
-                 config=SupervisorConfig(), period_s=1e-3):
+                 config=SupervisorConfig(), period_s=1e-3, free_space=True):
         super().__init__()
         if direction not in ("forward", "reverse"):
             raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
         if n_primitives < 1:
             raise ValueError("a skill needs at least one primitive")
         self._forward = direction == "forward"
+        self._has_dmp = bool(free_space)
         self._n = int(n_primitives)
         self._align = bool(needs_alignment)
         self._regrasp = regrasp
@@ -181,7 +185,7 @@ class SkillSupervisor(LeafSystem):
             return self._enter(ph, t, SkillMode.TIMEOUT, EndReason.TIMEOUT)
         mode, elapsed = ph.mode, t - ph.entry_time
         if mode == SkillMode.START:
-            if self._forward:
+            if self._forward and self._has_dmp:
                 return self._enter(ph, t, SkillMode.FREE_SPACE)
             return self._enter(ph, t, SkillMode.PRIMITIVE, index=0)
         if mode == SkillMode.FREE_SPACE:
@@ -206,6 +210,8 @@ class SkillSupervisor(LeafSystem):
         if mode == SkillMode.REGRASP_CLOSE and elapsed >= rg.close_duration_s:
             return self._enter(ph, t, SkillMode.PRIMITIVE)
         if mode == SkillMode.RELEASED:
+            if not self._has_dmp:
+                return self._enter(ph, t, SkillMode.DONE, EndReason.COMPLETED)
             return self._enter(ph, t, SkillMode.REVERSE_DMP)
         if mode == SkillMode.REVERSE_DMP and self._flag(context, "dmp_done") > 0.5:
             return self._enter(ph, t, SkillMode.DONE, EndReason.COMPLETED)

@@ -4,18 +4,19 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from screwlfd_drake.controller import build_controller, reversed_primitives
+from screwlfd_drake.controller import build_controller
 from screwlfd_drake.controller_config import controller_config_for_task
 from screwlfd_drake.systems.modes import EndReason, SkillMode
-from screwlfd_drake.systems.screw_primitive_generator import PrimitiveSpec
+from screwlfd_drake.learning.screw_fit import Primitive
 from tests.systems.toy_world import TOOL_DOWN, HoleWorld, KinematicRobot
 
 # Insert 10 mm along the tool axis (E's z, world -z) in 2 s.
-INSERT = PrimitiveSpec("translation", (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), math.inf, 0.010, 2.0)
+INSERT = Primitive("translation", (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), math.inf, 0.010, 2.0)
 
 
 class LineDmp:
@@ -137,7 +138,7 @@ def test_forward_blocked_approach_finds_the_offset_hole_by_spiral_search():
 def test_reverse_extracts_releases_only_out_of_the_hole_then_runs_the_reverse_dmp():
     config = controller_config_for_task("peg")
     X0 = RigidTransform(TOOL_DOWN, [0.0, 0.0, -0.008])
-    controller = build_controller("reverse", reversed_primitives([INSERT]),
+    controller = build_controller("reverse", [INSERT.reversed()],
                                   LineDmp((0, 0, 0.05), 0.5), config)
     run = Run(controller, X0, HoleWorld(depth=0.010), 10.0)
     assert run.end_reason() == EndReason.COMPLETED
@@ -169,7 +170,7 @@ def test_screw_regrasp_rewinds_and_continues_without_jumps():
     config.supervisor.timeout_s = 7.0
     # Half a turn about the tool axis in 2 s on the hole's floor: nothing
     # resists the turn, so it only ends by the timeout.
-    screw = PrimitiveSpec("screw", (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), 0.0, math.pi, 2.0)
+    screw = Primitive("screw", (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), 0.0, math.pi, 2.0)
     X0 = RigidTransform(TOOL_DOWN, [0.0, 0.0, 0.010])
     controller = build_controller("forward", [screw], LineDmp((0, 0, -0.02), 3.0), config)
     run = Run(controller, X0, HoleWorld(depth=0.004), 8.0)
@@ -180,3 +181,41 @@ def test_screw_regrasp_rewinds_and_continues_without_jumps():
     after = run.modes.index(SkillMode.REGRASP_CLOSE) + 60
     assert run.modes[after] == SkillMode.PRIMITIVE
     run.assert_command_continuous(max_step_rad=0.02)
+
+
+@pytest.fixture(scope="module")
+def learned_skill():
+    """A skill learned from a synthetic demonstration: approach, contact, insert 10 mm."""
+    from screwlfd_drake.learning.skill import learn
+    from screwlfd_drake.learning.synthetic import Motion, make_demonstration
+    insert = Motion("translation", np.array([0.0, 0.0, 1.0]), np.zeros(3), math.inf, 0.010, 1.5)
+    demo, _ = make_demonstration([insert], seed=1, X_W_contact=(TOOL_DOWN.matrix(), np.zeros(3)))
+    return learn(demo)
+
+
+def test_learned_skill_forward_reaches_the_floor_below_the_demonstrated_contact(learned_skill):
+    # The demonstration touched at z = 0 and then inserted; the DMP ends a
+    # couple of mm off the hole, lands on the surface, and the spiral (its
+    # pitch 1.57 mm a turn) has to find the hole, 1 mm in radius for the tip.
+    from screwlfd_drake.controller import build_controller_for_skill
+    skill = learned_skill
+    controller = build_controller_for_skill(skill, "forward", controller_config_for_task("peg"))
+    dmp = skill.forward_dmp
+    X0 = RigidTransform(RotationMatrix(Quaternion(dmp.quat0)), dmp.p0)
+    run = Run(controller, X0, HoleWorld(clearance=0.001, depth=0.008), 60.0)
+    assert SkillMode.SPIRAL_SEARCH in run.modes
+    assert run.end_reason() == EndReason.COMPLETED
+    assert run.measured()[2] < -0.008
+    run.assert_command_continuous(max_step_m=0.003)  # the DMP's peak speed is ~0.1 m/s
+
+
+def test_learned_skill_reverse_extracts_and_returns_to_the_start(learned_skill):
+    from screwlfd_drake.controller import build_controller_for_skill
+    skill = learned_skill
+    controller = build_controller_for_skill(skill, "reverse", controller_config_for_task("peg"))
+    X0 = RigidTransform(TOOL_DOWN, [0.0, 0.0, -0.010])
+    run = Run(controller, X0, HoleWorld(depth=0.010), 30.0)
+    assert run.end_reason() == EndReason.COMPLETED
+    # The reverse DMP ends where the forward demonstration started.
+    assert np.linalg.norm(run.measured() - skill.forward_dmp.p0) < 0.005
+    run.assert_command_continuous(max_step_m=0.003)

@@ -5,13 +5,13 @@ import pytest
 
 from screwlfd_drake.controller_config import LoadWeights, ProgressAdmittanceConfig
 from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
-from screwlfd_drake.systems.screw_primitive_generator import PrimitiveSpec
+from screwlfd_drake.learning.screw_fit import Primitive
 from tests.systems.helpers import advance_ticks, simulator_for, value, wrench
 
 # A translation along +z, 10 mm in 2 s: theta_dot_0 = 5 mm/s, B = 2000, M = 100.
-TRANSLATION = PrimitiveSpec("translation", (0, 0, 1), (0, 0, 0), math.inf, 0.010, 2.0)
+TRANSLATION = Primitive("translation", np.array([0.0, 0.0, 1.0]), np.zeros(3), math.inf, 0.010, 2.0)
 # A screw about z, 90 degrees in 3 s.
-SCREW = PrimitiveSpec("screw", (0, 0, 1), (0, 0, 0), 0.001, math.pi / 2, 3.0)
+SCREW = Primitive("screw", (0, 0, 1), (0, 0, 0), 0.001, math.pi / 2, 3.0)
 WEIGHTS = LoadWeights(kF_par=1.0, kT_par=5.0, kF_perp=0.0, kT_perp=0.0)
 
 

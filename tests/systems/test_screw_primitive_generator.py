@@ -5,14 +5,15 @@ import pytest
 from pydrake.math import RigidTransform
 
 from screwlfd_drake.geometry import Screw, exp_se3
-from screwlfd_drake.systems.screw_primitive_generator import PrimitiveSpec, ScrewPrimitiveGenerator
+from screwlfd_drake.learning.screw_fit import Primitive
+from screwlfd_drake.systems.screw_primitive_generator import ScrewPrimitiveGenerator
 from tests.systems.helpers import advance_ticks, pose, simulator_for, value
 
 S = np.array([0.2, -0.3, 0.9]) / np.linalg.norm([0.2, -0.3, 0.9])
 Q_RAW = np.array([0.01, 0.02, -0.005])
 Q = Q_RAW - (Q_RAW @ S) * S  # the point nearest the origin, as a Skill stores it
-SCREW = PrimitiveSpec("screw", tuple(S), tuple(Q), 0.0008, 1.2, 4.0)
-TRANSLATION = PrimitiveSpec("translation", (0.0, 0.6, -0.8), (0, 0, 0), math.inf, 0.02, 2.0)
+SCREW = Primitive("screw", tuple(S), tuple(Q), 0.0008, 1.2, 4.0)
+TRANSLATION = Primitive("translation", (0.0, 0.6, -0.8), (0, 0, 0), math.inf, 0.02, 2.0)
 X0 = pose((0.3, -0.2, 1.1), (0.5, 0.1, 0.4))
 
 

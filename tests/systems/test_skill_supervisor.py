@@ -12,8 +12,8 @@ FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_
 
 class Harness:
     def __init__(self, direction="forward", n=2, align=False, regrasp=RegraspConfig(),
-                 config=SupervisorConfig()):
-        self.system = SkillSupervisor(direction, n, align, regrasp, config)
+                 config=SupervisorConfig(), free_space=True):
+        self.system = SkillSupervisor(direction, n, align, regrasp, config, free_space=free_space)
         self.simulator, self.context = simulator_for(self.system)
         for name in FLAGS:
             self.set(name, 0.0)
@@ -186,3 +186,16 @@ def test_regrasp_opens_rewinds_closes_and_restarts_the_primitive():
     assert h.out("rewind_angle") == pytest.approx(math.pi / 2)  # handover tick
     h.tick()
     assert h.out("rewind_angle") == 0.0
+
+
+def test_without_free_space_forward_starts_in_contact_and_reverse_ends_at_release():
+    h = Harness("forward", n=1, free_space=False)
+    h.tick()
+    assert h.mode() == SkillMode.PRIMITIVE
+    h = Harness("reverse", n=1, free_space=False)
+    h.tick(3)
+    h.pulse("released")
+    assert h.mode() == SkillMode.RELEASED
+    h.tick(2)
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.COMPLETED
