@@ -53,9 +53,11 @@ def plot_trial(result: TrialResult, path, title=""):
     for k, name in enumerate("xyz"):
         axes[0].plot(t, 1000 * (log["p_WE"][:, k] - p0[k]), label=name)
     axes[0].set_ylabel("position - start [mm]")
-    for k, name in enumerate(["rx", "ry", "rz"]):
-        axes[1].plot(t, np.degrees(log["rpy_WE"][:, k]), label=name)
-    axes[1].set_ylabel("orientation (rpy) [deg]")
+    # Unwrapped: a hand pointing down sits at roll = +-180 deg.
+    rpy = np.degrees(np.unwrap(log["rpy_WE"], axis=0))
+    for k, name in enumerate(["roll", "pitch", "yaw"]):
+        axes[1].plot(t, rpy[:, k] - rpy[0, k], label=name)
+    axes[1].set_ylabel("rpy - start [deg]")
     for k, name in enumerate(["fx", "fy", "fz"]):
         axes[2].plot(t, log["wrench_E"][:, 3 + k], label=name)
     axes[2].set_ylabel("force in E [N]")

@@ -1,0 +1,205 @@
+"""Experiments: from an experiment YAML to a Drake Diagram and a simulated trial.
+
+    demonstration (file, or the bundled teacher demo) ─► learn() ─► Skill
+    Skill + task ─► build_diagram():
+
+        station (plant, F/T, hand) ──X_WE_measured, wrench_E_measured──► controller
+        controller ──X_WE_command──► pose_to_joint (DiffIK) ──panda.position──► station
+        controller ──hand.command──► station
+
+    run_trial() simulates it until the skill ends (done, safe hold, timeout)
+    and checks the task's success on the plant state.
+
+The fixture stands at its TRUE pose, the nominal one perturbed by an
+AprilTag-like error (seeded by `randomization_seed`); the skill, learned
+where the teacher saw the fixture at its nominal pose, is executed as
+learned: the controller only knows the nominal pose, as it would only know
+the tag's estimate.
+"""
+
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import LogVectorOutput
+
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.experiment_config import Experiment, resolve
+from screwlfd_drake.paths import DATA_DIR
+from screwlfd_drake.pose_logging import PoseToVector
+from screwlfd_drake.systems.modes import EndReason, SkillMode
+from screwlfd_drake.trial_result import TrialResult
+
+
+def bundled_demonstration_path(task, seed):
+    path = DATA_DIR / f"{task}_{seed}.npz"
+    if not path.is_file():
+        known = sorted(p.name for p in DATA_DIR.glob(f"{task}_*.npz"))
+        raise UserError(f"no bundled demonstration {path.name} for task {task!r} "
+                        f"(bundled: {', '.join(known) or 'none'})")
+    return path
+
+
+def load_experiment_demonstration(e: Experiment):
+    """The experiment's demonstration, truncated to its `unfinished` fraction."""
+    from screwlfd_drake.demonstration import load_demonstration, truncate
+    src = e.demonstration
+    path = resolve(e, src.file) if src.file else bundled_demonstration_path(e.task, src.teacher_seed)
+    demo = load_demonstration(path)
+    return truncate(demo, src.unfinished) if src.unfinished < 1.0 else demo
+
+
+def learn_experiment_skill(e: Experiment):
+    from screwlfd_drake.learning.skill import learn
+    return learn(load_experiment_demonstration(e))
+
+
+def controller_config_for(e: Experiment):
+    from screwlfd_drake.controller_config import controller_config_for_task
+    config = controller_config_for_task(e.task)
+    config.supervisor.timeout_s = e.simulation.duration_s
+    return config
+
+
+@dataclass
+class TrialDiagram:
+    """The built Diagram and the handles run_trial needs."""
+
+    diagram: object
+    station: object      # station.sim_station.SimStation
+    controller: object
+    ik: object           # the DiffIK integrator of the pose-to-joint stage
+    loggers: dict
+    experiment: Experiment
+
+
+def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
+    """Station + controller + Cartesian-to-joint stage for one experiment."""
+    from screwlfd_drake.controller import build_controller_for_skill
+    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+    from screwlfd_drake.station.sim_station import build_sim_station
+    from screwlfd_drake.tasks import make_task
+
+    if e.method != "ours":
+        raise UserError(f"method: {e.method!r} is not implemented yet (only 'ours')")
+    skill = skill if skill is not None else learn_experiment_skill(e)
+    task = make_task(e.task)
+    X_WO = task.randomize(np.random.default_rng(e.randomization_seed))
+    builder = DiagramBuilder()
+    station = build_sim_station(task, X_WO, reverse=e.direction == "reverse",
+                                meshcat=meshcat, builder=builder)
+    controller = builder.AddSystem(build_controller_for_skill(
+        skill, e.direction, controller_config_for(e)))
+    stage, ik = make_pose_to_joint_stage(station.q0, e.simulation.time_step_s)
+    builder.AddSystem(stage)
+    s = station.diagram
+    builder.Connect(s.GetOutputPort("X_WE_measured"), controller.GetInputPort("X_WE_measured"))
+    builder.Connect(s.GetOutputPort("wrench_E_measured"),
+                    controller.GetInputPort("wrench_E_measured"))
+    builder.Connect(controller.GetOutputPort("X_WE_command"), stage.GetInputPort("X_WE_command"))
+    builder.Connect(stage.GetOutputPort("panda.position"), s.GetInputPort("panda.position"))
+    builder.Connect(controller.GetOutputPort("hand.command"), s.GetInputPort("hand.command"))
+
+    pose = builder.AddNamedSystem("X_WE_to_vector", PoseToVector())
+    builder.Connect(s.GetOutputPort("X_WE_measured"), pose.get_input_port())
+    period = e.simulation.log_period_s
+    ports = {"pose": pose.get_output_port(), "wrench_E": s.GetOutputPort("wrench_E_measured")}
+    for name in ("theta", "mode", "primitive_index"):
+        ports[name] = controller.GetOutputPort(name)
+    loggers = {name: LogVectorOutput(port, builder, publish_period=period)
+               for name, port in ports.items()}
+    diagram = builder.Build()
+    diagram.set_name(f"{e.task}_{e.direction}")
+    return TrialDiagram(diagram, station, controller, ik, loggers, e)
+
+
+def _status_line(t, mode, index, theta, wall):
+    name = SkillMode(int(mode)).name
+    return (f"  t={t:6.2f} s  {name}[{int(index)}]  theta={theta:.4g}  "
+            f"({t / max(wall, 1e-9):.2f}x real time)")
+
+
+def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResult:
+    """Simulates one experiment; returns its TrialResult (html: write a Meshcat replay)."""
+    from screwlfd_drake.station.sim_station import make_simulator
+
+    skill = skill if skill is not None else learn_experiment_skill(e)
+    meshcat = None
+    if html:
+        from screwlfd_drake.station.replay import make_meshcat
+        meshcat = make_meshcat()
+    td = build_diagram(e, skill, meshcat)
+    station, controller = td.station, td.controller
+    simulator = make_simulator(td.diagram, station)
+    context = simulator.get_mutable_context()
+    td.ik.SetPositions(td.ik.GetMyMutableContextFromRoot(context), station.q0)
+    controller_context = controller.GetMyContextFromRoot(context)
+    end_port = controller.GetOutputPort("end_reason")
+
+    def monitor(root_context):
+        station.grasp.sync(root_context)
+        if end_port.Eval(controller_context)[0] != EndReason.NONE:
+            return EventStatus.ReachedTermination(controller, "skill ended")
+        return EventStatus.Succeeded()
+    simulator.set_monitor(monitor)
+    if station.visualizer is not None:
+        station.visualizer.StartRecording()
+
+    start = time.perf_counter()
+    t_end = e.simulation.duration_s + 1.0  # the controller's own timeout comes first
+    next_report = 5.0
+    while context.get_time() < t_end:
+        status = simulator.AdvanceTo(min(t_end, context.get_time() + 0.5))
+        if progress and context.get_time() >= next_report:
+            print(_status_line(context.get_time(), controller.GetOutputPort("mode").Eval(
+                controller_context)[0], controller.GetOutputPort("primitive_index").Eval(
+                controller_context)[0], controller.GetOutputPort("theta").Eval(
+                controller_context)[0], time.perf_counter() - start), file=sys.stderr, flush=True)
+            next_report += 5.0
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            break
+    wall = time.perf_counter() - start
+    if html:
+        from screwlfd_drake.station.replay import write_html_replay
+        write_html_replay(meshcat, station.visualizer, html)
+    return _result(td, skill, context, wall)
+
+
+def _result(td, skill, context, wall):
+    e, station = td.experiment, td.station
+    logs = {name: logger.FindLog(context) for name, logger in td.loggers.items()}
+    t = logs["pose"].sample_times()
+    n = min(log.data().shape[1] for log in logs.values())
+    data = {name: log.data()[:, :n] for name, log in logs.items()}
+    log = {"t": t[:n], "p_WE": data["pose"][:3].T, "rpy_WE": data["pose"][3:].T,
+           "wrench_E": data["wrench_E"].T, "theta": data["theta"][0],
+           "mode": data["mode"][0].astype(int), "primitive_index": data["primitive_index"][0]}
+    reason = EndReason(int(td.controller.GetOutputPort("end_reason").Eval(
+        td.controller.GetMyContextFromRoot(context))[0]))
+    plant_context = station.plant_context(context)
+    task = station.task
+    wrench = log["wrench_E"]
+    if e.direction == "forward":
+        state_ok = task.forward_success(station.plant, plant_context)
+        success = state_ok and reason == EndReason.COMPLETED
+    else:
+        state_ok = task.reverse_success(station.plant, plant_context)
+        success = state_ok and reason == EndReason.COMPLETED and task.within_wrench_limits(wrench)
+    primitives = skill.primitives if e.direction == "forward" else skill.reverse_primitives()
+    reached = []
+    in_primitive = log["mode"] == SkillMode.PRIMITIVE
+    for k in range(len(primitives)):
+        mask = in_primitive & (log["primitive_index"] == k)
+        reached.append(float(np.max(np.abs(log["theta"][mask]))) if mask.any() else 0.0)
+    return TrialResult(
+        success=bool(success),
+        reason=reason.name.lower() if state_ok or reason != EndReason.COMPLETED
+        else "completed_but_task_not_done",
+        duration_s=float(context.get_time()),
+        peak_force_N=float(np.max(np.linalg.norm(wrench[:, 3:], axis=1))) if n else 0.0,
+        peak_torque_Nm=float(np.max(np.linalg.norm(wrench[:, :3], axis=1))) if n else 0.0,
+        theta_reached=reached,
+        theta_demonstrated=[float(abs(p.theta_end)) for p in primitives],
+        wall_time_s=wall, log=log, mode_names=[m.name for m in SkillMode])
