@@ -1,0 +1,12 @@
+# peg, reverse: learn from the bundled teacher demonstration (seed 0),
+# complete, and run it against a fixture whose pose carries an AprilTag-like
+# error (randomization_seed). Run with: screwlfd run experiments/peg_reverse.yaml
+task: peg
+direction: reverse
+method: ours
+demonstration:
+  teacher_seed: 0
+  unfinished: 1.0
+randomization_seed: 1
+simulation:
+  duration_s: 60
