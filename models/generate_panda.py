@@ -81,7 +81,7 @@ def rotation_rpy(rpy):
 
 
 def fmt(v):
-    return " ".join(f"{x:.6g}" for x in v)
+    return " ".join(f"{x:.12g}" for x in v)
 
 
 def inertial(mass, com, inertia):

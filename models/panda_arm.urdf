@@ -36,17 +36,17 @@
   </link>
   <link name="panda_link2">
     <inertial>
-      <origin xyz="0 -0.158 9.67471e-18"/>
+      <origin xyz="0 -0.158 9.67470971326e-18"/>
       <mass value="0.646"/>
       <inertia ixx="0.00595698" ixy="2.93559e-19" ixz="-1.79753e-35" iyy="0.0011628" iyz="2.93559e-19" izz="0.00595698"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.158 9.67471e-18" rpy="0 1.5708 -1.5708"/>
+      <origin xyz="0 -0.158 9.67470971326e-18" rpy="0 1.57079632679 -1.57079632679"/>
       <geometry><capsule radius="0.06" length="0.316"/></geometry>
       <material name="white"/>
     </visual>
     <collision>
-      <origin xyz="0 -0.158 9.67471e-18" rpy="0 1.5708 -1.5708"/>
+      <origin xyz="0 -0.158 9.67470971326e-18" rpy="0 1.57079632679 -1.57079632679"/>
       <geometry><capsule radius="0.06" length="0.316"/></geometry>
     </collision>
   </link>
@@ -57,28 +57,28 @@
       <inertia ixx="0.005814" ixy="0" ixz="6.58238e-20" iyy="0.00473902" iyz="0" izz="0.00473902"/>
     </inertial>
     <visual>
-      <origin xyz="0.04125 0 0" rpy="0 1.5708 -0"/>
+      <origin xyz="0.04125 0 0" rpy="0 1.57079632679 -0"/>
       <geometry><capsule radius="0.06" length="0.0825"/></geometry>
       <material name="white"/>
     </visual>
     <collision>
-      <origin xyz="0.04125 0 0" rpy="0 1.5708 -0"/>
+      <origin xyz="0.04125 0 0" rpy="0 1.57079632679 -0"/>
       <geometry><capsule radius="0.06" length="0.0825"/></geometry>
     </collision>
   </link>
   <link name="panda_link4">
     <inertial>
-      <origin xyz="-0.04125 0.192 1.17566e-17"/>
+      <origin xyz="-0.04125 0.192 1.17566092718e-17"/>
       <mass value="3.59"/>
       <inertia ixx="0.0469486" ixy="0.00892005" ixz="5.58659e-19" iyy="0.00734629" iyz="-2.6003e-18" izz="0.0488651"/>
     </inertial>
     <visual>
-      <origin xyz="-0.04125 0.192 1.17566e-17" rpy="0 1.5708 1.78242"/>
+      <origin xyz="-0.04125 0.192 1.17566092718e-17" rpy="0 1.57079632679 1.78242313556"/>
       <geometry><capsule radius="0.055" length="0.392762"/></geometry>
       <material name="white"/>
     </visual>
     <collision>
-      <origin xyz="-0.04125 0.192 1.17566e-17" rpy="0 1.5708 1.78242"/>
+      <origin xyz="-0.04125 0.192 1.17566092718e-17" rpy="0 1.57079632679 1.78242313556"/>
       <geometry><capsule radius="0.055" length="0.392762"/></geometry>
     </collision>
   </link>
@@ -105,12 +105,12 @@
       <inertia ixx="0.0020875" ixy="0" ixz="-2.07925e-21" iyy="0.00212146" iyz="0" izz="0.00212146"/>
     </inertial>
     <visual>
-      <origin xyz="0.044 0 0" rpy="0 1.5708 -0"/>
+      <origin xyz="0.044 0 0" rpy="0 1.57079632679 -0"/>
       <geometry><capsule radius="0.05" length="0.088"/></geometry>
       <material name="white"/>
     </visual>
     <collision>
-      <origin xyz="0.044 0 0" rpy="0 1.5708 -0"/>
+      <origin xyz="0.044 0 0" rpy="0 1.57079632679 -0"/>
       <geometry><capsule radius="0.05" length="0.088"/></geometry>
     </collision>
   </link>
@@ -146,7 +146,7 @@
   <joint name="panda_joint2" type="revolute">
     <parent link="panda_link1"/>
     <child link="panda_link2"/>
-    <origin xyz="0 0 0" rpy="-1.5708 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.7628" upper="1.7628" velocity="2.175" effort="87.0"/>
     <dynamics damping="0.1"/>
@@ -158,7 +158,7 @@
   <joint name="panda_joint3" type="revolute">
     <parent link="panda_link2"/>
     <child link="panda_link3"/>
-    <origin xyz="0 -0.316 1.93494e-17" rpy="1.5708 0 0"/>
+    <origin xyz="0 -0.316 1.93494194265e-17" rpy="1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8973" upper="2.8973" velocity="2.175" effort="87.0"/>
     <dynamics damping="0.1"/>
@@ -170,7 +170,7 @@
   <joint name="panda_joint4" type="revolute">
     <parent link="panda_link3"/>
     <child link="panda_link4"/>
-    <origin xyz="0.0825 -0 0" rpy="1.5708 0 0"/>
+    <origin xyz="0.0825 -0 0" rpy="1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.0718" upper="-0.0698" velocity="2.175" effort="87.0"/>
     <dynamics damping="0.1"/>
@@ -182,7 +182,7 @@
   <joint name="panda_joint5" type="revolute">
     <parent link="panda_link4"/>
     <child link="panda_link5"/>
-    <origin xyz="-0.0825 0.384 2.35132e-17" rpy="-1.5708 0 0"/>
+    <origin xyz="-0.0825 0.384 2.35132185436e-17" rpy="-1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8973" upper="2.8973" velocity="2.61" effort="12.0"/>
     <dynamics damping="0.1"/>
@@ -194,7 +194,7 @@
   <joint name="panda_joint6" type="revolute">
     <parent link="panda_link5"/>
     <child link="panda_link6"/>
-    <origin xyz="0 -0 0" rpy="1.5708 0 0"/>
+    <origin xyz="0 -0 0" rpy="1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.0175" upper="3.7525" velocity="2.61" effort="12.0"/>
     <dynamics damping="0.1"/>
@@ -206,7 +206,7 @@
   <joint name="panda_joint7" type="revolute">
     <parent link="panda_link6"/>
     <child link="panda_link7"/>
-    <origin xyz="0.088 -0 0" rpy="1.5708 0 0"/>
+    <origin xyz="0.088 -0 0" rpy="1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.8973" upper="2.8973" velocity="2.61" effort="12.0"/>
     <dynamics damping="0.1"/>

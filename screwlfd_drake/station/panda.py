@@ -6,6 +6,7 @@ the approach direction, y along the finger motion. X_WE_measured and
 wrench_E_measured both refer to it.
 """
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,8 +33,21 @@ class PandaHandles:
     frame_E: object
 
 
-def make_parser(plant) -> Parser:
-    parser = Parser(plant)
+def make_parser(plant, scene_graph=None) -> Parser:
+    """A Parser that knows `package://screwlfd_models` and works offline.
+
+    Drake 1.51's Parser constructor declares the remote `drake_models`
+    package and throws under DRAKE_ALLOW_NETWORK=none when that package is
+    not in the download cache, although declaring it fetches nothing. The
+    policy is lifted for the constructor only; resolving any drake_models
+    URL later still obeys it (and fails offline), so nothing is fetched.
+    """
+    saved = os.environ.pop("DRAKE_ALLOW_NETWORK", None)
+    try:
+        parser = Parser(plant, scene_graph) if scene_graph is not None else Parser(plant)
+    finally:
+        if saved is not None:
+            os.environ["DRAKE_ALLOW_NETWORK"] = saved
     parser.package_map().AddPackageXml(str(MODELS_DIR / "package.xml"))
     return parser
 

@@ -57,19 +57,23 @@ class SimStation:
         plant.SetPositions(pc, self.panda.arm, self.q0)
         q_f = self.task.grasp_width / 2
         plant.SetPositions(pc, self.panda.hand, [q_f, q_f])
-        candidate = self.grasp.candidates[0]
-        X_WH = self.X_WE0 @ candidate.X_EH
-        plant.SetFreeBodyPose(pc, candidate.body, X_WH)
-        self.grasp.set_grasp(pc, candidate)
+        first = self.grasp.candidates[0]
+        if first.body.is_floating_base_body():
+            plant.SetFreeBodyPose(pc, first.body, self.X_WE0 @ first.X_EH)
+        # A held body on a joint (e.g. a screw) is placed by the task instead.
         self.task.set_initial_state(plant, pc, self.reverse)
+        self.grasp.set_grasp(pc, self.grasp.nearest(pc) or first)
 
     def plant_context(self, root_context):
         return self.plant.GetMyContextFromRoot(root_context)
 
 
 def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
-                      disturbance_port=False, builder=None):
+                      disturbance_port=False, builder=None, X_WE0=None):
     """Builds the station Diagram for `task` with its fixture at X_WO (true pose).
+
+    The arm starts with E at `X_WE0` (default: the task's start pose, above
+    the entrance, or at the done state if `reverse`).
 
     The station is added to `builder` if given (returns the SimStation whose
     `diagram` is the station subsystem), else built as a standalone Diagram.
@@ -140,7 +144,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     diagram.set_name("sim_station")
 
     control_plant, frame_E = make_control_plant()
-    X_WE0 = task.initial_X_WE(X_WO, reverse)
+    X_WE0 = X_WE0 if X_WE0 is not None else task.initial_X_WE(X_WO, reverse)
     q0 = solve_ik(control_plant, frame_E, X_WE0, Q_HOME)
     station = SimStation(diagram, plant, scene_graph, task, panda, grasp, ft, q0, X_WE0, X_WO,
                          reverse, meshcat, visualizer)

@@ -30,7 +30,7 @@ OPEN_ANGLE = np.pi / 2
 # Plug PD: holds the plug shut up to the effort limit while latched.
 PLUG_KP, PLUG_KD, PLUG_EFFORT = 20.0, 0.05, 2.0
 RETURN_SPRING = 0.01                 # Nm/rad while free
-ANGLE_TOLERANCE = np.deg2rad(3)
+ANGLE_TOLERANCE = np.deg2rad(5)   # more than the key's free play in the keyway (~3 deg)
 
 
 class LockTask(Task):
