@@ -21,7 +21,10 @@ xi = (s, -s x q + h s). Steps:
    the direction by PCA of the positions in the start frame, progress the
    displacement along it.
 
-A primitive is expressed in the frame of the segment's start pose.
+A primitive is expressed in the frame of the segment's start pose. The
+residuals are taken relative to the pose halfway through the segment (a
+constant screw has the same coordinates in every frame along its motion, and
+that pose is better averaged by the smoothing than the first one).
 """
 
 import time
@@ -108,10 +111,10 @@ class FitReport:
     num_samples: int
 
 
-def relative_poses(R, p):
-    """T_0^-1 T_i for a pose sequence."""
-    R0t = R[0].T
-    return R0t @ R, (R0t @ (p - p[0]).T).T
+def relative_poses(R, p, ref=0):
+    """T_ref^-1 T_i for a pose sequence."""
+    R0t = R[ref].T
+    return R0t @ R, (R0t @ (p - p[ref]).T).T
 
 
 def progress(R, p):
@@ -327,18 +330,23 @@ def fit_segment(t, R, p, config=None, variant="reduced"):
     R = np.asarray(R, float)
     p = np.asarray(p, float)
     t = np.asarray(t, float)
-    R_rel, p_rel = relative_poses(R, p)
-    prog = progress(R_rel, p_rel)
+    prog = progress(R, p)
     duration = motion_duration(t, prog)
-    if accumulated_rotation(R_rel, p_rel) < np.deg2rad(cfg.pure_translation_rotation_deg):
+    # The fit's reference frame is the pose halfway through the motion: a
+    # constant screw has the same coordinates in every frame along its own
+    # motion, so they are the start frame's too, and a pose in the middle of
+    # the smoothed trajectory is better averaged than the segment's first.
+    ref = min(int(np.searchsorted(prog, 0.5)), len(p) - 1)
+    R_rel, p_rel = relative_poses(R, p, ref)
+    if accumulated_rotation(R, p) < np.deg2rad(cfg.pure_translation_rotation_deg):
         d, dist = fit_translation(R_rel, p_rel)
         return Primitive("translation", d, np.zeros(3), float("inf"), dist, duration), None
     idx = uniform_progress_indices(prog, cfg.resample_points)
-    Rr, pr, th = R_rel[idx], p_rel[idx], prog[idx]
+    Rr, pr, th = R_rel[idx], p_rel[idx], prog[idx] - prog[ref]
     fit = fit_reduced if variant == "reduced" else fit_full
     xs, report = fit(Rr, pr, th, cfg)
     s, q, h = xs[0:3], xs[3:6], float(xs[6])
-    theta_end = float(xs[7] if variant == "reduced" else xs[-1])
+    theta_end = float(xs[7] if variant == "reduced" else xs[-1] - xs[7])
     s = s / np.linalg.norm(s)
     if theta_end < 0:
         s, theta_end = -s, -theta_end

@@ -392,17 +392,18 @@ def segment_demonstration(demo, config=None, smoothed_poses=None):
     (R, p) of the whole demonstration if already smoothed.
     """
     from screwlfd_drake.demonstration import contact_phase
-    from screwlfd_drake.learning.smoothing import smooth_se3
+    from screwlfd_drake.learning.smoothing import smooth_pieces
 
     config = config or LearningConfig()
     if isinstance(config, SegmentationConfig):
         config = LearningConfig(segmentation=config)
     onset, end = contact_phase(demo, config.contact_force_threshold_n)
+    intervals = contact_grasp_intervals(demo, onset, end)
     if smoothed_poses is None:
         R, p = demo.poses()
-        smoothed_poses = smooth_se3(R, p, demo.sample_rate_hz, config.smoothing)[:2]
+        cuts = [onset, end] + [c for iv in intervals for c in iv]
+        smoothed_poses = smooth_pieces(R, p, demo.sample_rate_hz, cuts, config.smoothing)
     Rs, ps = smoothed_poses
-    intervals = contact_grasp_intervals(demo, onset, end)
     segments = []
     for a, b in intervals:
         segs = segment(Rs[a:b], ps[a:b], config, rate_hz=demo.sample_rate_hz, smoothed=True)

@@ -2,8 +2,9 @@
 
 Pipeline (DESIGN.md "The pipeline"):
 
-  resample to the control rate (1 kHz) if needed -> smooth in SE(3)
-  -> contact phase from the force (>= 2.5 N) -> alignment check at onset
+  resample to the control rate (1 kHz) if needed -> contact phase from the
+  force (>= 2.5 N) -> smooth in SE(3), each phase (and grasp) on its own
+  -> alignment check at onset
   -> forward DMP on start..onset; reverse DMP on the time-reversed onset..start
   -> contact phase: regrasp stitching when gripper_closed has several grasped
      intervals -> twist-direction segmentation -> screw fit per segment.
@@ -28,7 +29,7 @@ from screwlfd_drake.learning.contact import alignment_check
 from screwlfd_drake.learning.dmp import CartesianDmp
 from screwlfd_drake.learning.screw_fit import Primitive, fit_segment
 from screwlfd_drake.learning.segmentation import contact_grasp_intervals, segment
-from screwlfd_drake.learning.smoothing import smooth_se3
+from screwlfd_drake.learning.smoothing import smooth_pieces
 
 SKILL_FORMAT = "screwlfd-skill"
 SKILL_VERSION = 1
@@ -223,9 +224,11 @@ def learn(demo, config=None, return_trace=False, source=None):
     lap("resample")
     rate = cfg.sample_rate_hz
     R, p = demo.poses()
-    Rs, ps, _ = smooth_se3(R, p, rate, cfg.smoothing)
-    lap("smoothing")
     onset, end = contact_phase(demo, cfg.contact_force_threshold_n)
+    intervals = contact_grasp_intervals(demo, onset, end)
+    cuts = [onset, end] + [c for iv in intervals for c in iv]
+    Rs, ps = smooth_pieces(R, p, rate, cuts, cfg.smoothing)
+    lap("smoothing")
     align = alignment_check(demo.t, ps, Rs, demo.force_E, onset, cfg.alignment_window_s,
                             cfg.alignment_cos_threshold, threshold_n=cfg.contact_force_threshold_n)
     lap("contact")
@@ -237,7 +240,6 @@ def learn(demo, config=None, return_trace=False, source=None):
         rev = CartesianDmp.learn(t_free, ps[onset::-1], quat_s[onset::-1], cfg.dmp)
     lap("dmp")
 
-    intervals = contact_grasp_intervals(demo, onset, end)
     stitched = None
     if len(intervals) > 1:
         smooth_demo = Demonstration(t=demo.t, p_WE=ps, quat_WE=quat_s, force_E=demo.force_E,

@@ -66,3 +66,22 @@ def smooth_se3(R, p, rate_hz, config=None):
     Am = geometry.quaternion_to_rotation(qm / np.linalg.norm(qm))
     Rs, ps = geometry.compose(Am, a.mean(axis=0), C, c)
     return Rs, ps, xi_f
+
+
+def smooth_pieces(R, p, rate_hz, cuts, config=None):
+    """Smooth each piece between the sample indices `cuts` on its own.
+
+    Used at contact onset and release (and at regrasps): the motion changes
+    character there, and smoothing across would smear the approach into the
+    first contact segment. Returns smoothed (R, p) of the whole sequence.
+    """
+    n = len(p)
+    edges = sorted({0, n, *[int(c) for c in cuts if 0 < int(c) < n]})
+    Rs = np.empty_like(np.asarray(R, dtype=float))
+    ps = np.empty_like(np.asarray(p, dtype=float))
+    for a, b in zip(edges[:-1], edges[1:]):
+        if b - a >= 2:
+            Rs[a:b], ps[a:b], _ = smooth_se3(R[a:b], p[a:b], rate_hz, config)
+        else:
+            Rs[a:b], ps[a:b] = R[a:b], p[a:b]
+    return Rs, ps
