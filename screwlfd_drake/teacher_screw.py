@@ -1,0 +1,155 @@
+"""The teacher's screw-driving demonstration: grasp, turn, release, turn back, regrasp.
+
+The screw starts with `threads` remaining (2 for the demonstration). The
+hand holds the head, presses lightly along the axis (as a person does, and
+so that the wrist sensor sees the contact), turns about 90 degrees while
+following the thread's helix, releases, lifts a few millimetres, turns back
+about 90 degrees, comes down and regrasps; repeated until the head seats,
+where a last small turn snugs it against the stop. Durations and angles
+vary per cycle (seeded) and the hand trembles.
+
+Ground truth, from the teacher's own phase switches: contact_onset is the
+sample where the press begins; boundaries are the first samples of each
+grasped rotation segment (the paper evaluates the screw task per grasped
+rotation segment).
+"""
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
+from screwlfd_drake.fixtures.demo_recorder import record
+from screwlfd_drake.tasks.screw import DEMO_THREADS, ScrewTask, X_SE
+from screwlfd_drake.teacher.motion import Tremor, min_jerk
+
+PRESS_M = 0.00008           # commanded below the head: a few newtons along the axis
+# The station's arm tracks poses stiffly, where a person's arm would yield:
+# while the screw is held only a fraction of the tremor reaches the hand.
+HELD_TREMOR = 0.15
+LIFT_M = 0.008
+TURN_DEG = 90.0
+SNUG_DEG = 0.1
+
+
+@dataclass
+class Phase:
+    kind: str               # hold | press | turn | release | lift | back | lower | settle | grasp
+    t0: float
+    t1: float
+    turn0: float = 0.0      # screw turned (rad, tightening positive) at start and end
+    turn1: float = 0.0
+    grasp0: float = 0.0     # E's angle about the axis relative to the screw (rad)
+    grasp1: float = 0.0
+    z0: float = 0.0         # E's offset along O's z (m)
+    z1: float = 0.0
+    closed: bool = True
+
+
+def plan(rng, threads=DEMO_THREADS):
+    """The teacher's phases: a list of Phase covering [0, duration]."""
+    phases = []
+    t, turned, grasp = 0.0, 0.0, 0.0
+    total = 2 * np.pi * threads + np.deg2rad(SNUG_DEG)
+
+    def add(kind, duration, **kw):
+        nonlocal t
+        p = Phase(kind, t, t + duration, turned, turned, grasp, grasp, **kw)
+        phases.append(p)
+        t += duration
+        return p
+
+    add("hold", rng.uniform(0.3, 0.5))
+    add("press", rng.uniform(0.25, 0.35), z0=0.0, z1=-PRESS_M)
+    while True:
+        step = min(np.deg2rad(TURN_DEG + rng.uniform(-2.0, 2.0)), total - turned)
+        last = total - turned - step < np.deg2rad(5.0)
+        if last:
+            step = total - turned
+        # About 45 deg/s: faster, the arm's lag in turning about the axis
+        # bends the screw in its (rigid) thread with several N m.
+        p = add("turn", rng.uniform(1.8, 2.4) * step / np.deg2rad(TURN_DEG) + 0.1,
+                z0=-PRESS_M, z1=-PRESS_M)
+        turned += step
+        p.turn1 = turned
+        add("hold", rng.uniform(0.1, 0.2), z0=-PRESS_M, z1=-PRESS_M)
+        add("release", rng.uniform(0.2, 0.3), z0=-PRESS_M, z1=0.0, closed=False)
+        if last:
+            add("lift", rng.uniform(0.5, 0.7), z0=0.0, z1=5 * LIFT_M, closed=False)
+            add("hold", 0.3, z0=5 * LIFT_M, z1=5 * LIFT_M, closed=False)
+            return phases
+        add("lift", rng.uniform(0.25, 0.35), z0=0.0, z1=LIFT_M, closed=False)
+        # Back by exactly the grasp grid's 90 degrees: the station's grasp
+        # welds sit every 15 degrees and snap any remainder out in one step.
+        back = np.deg2rad(TURN_DEG)
+        p = add("back", rng.uniform(0.7, 0.9), z0=LIFT_M, z1=LIFT_M, closed=False)
+        grasp += back
+        p.grasp1 = grasp
+        add("lower", rng.uniform(0.25, 0.35), z0=LIFT_M, z1=0.0, closed=False)
+        # The hand settles, steady, on the head before the fingers close.
+        add("settle", rng.uniform(0.45, 0.55), closed=False)
+        add("grasp", rng.uniform(0.25, 0.35), z0=0.0, z1=-PRESS_M)
+
+
+class ScrewScript:
+    """t -> (X_WE, closed) from the phases, on the thread's helix."""
+
+    def __init__(self, phases, task, X_WO, rng, threads):
+        self.phases = phases
+        self._task, self._X_WO, self._threads = task, X_WO, threads
+        self._tremor = Tremor(rng, amplitude_m=3e-5, amplitude_rad=np.deg2rad(0.03))
+        self._starts = np.array([p.t0 for p in phases])
+        self.duration = phases[-1].t1
+
+    def __call__(self, t):
+        p = self.phases[max(0, int(np.searchsorted(self._starts, t, side="right")) - 1)]
+        s = min_jerk((t - p.t0) / (p.t1 - p.t0))
+        turned = p.turn0 + s * (p.turn1 - p.turn0)
+        grasp = p.grasp0 + s * (p.grasp1 - p.grasp0)
+        z = p.z0 + s * (p.z1 - p.z0)
+        X_OS = self._task.X_OS(self._threads - turned / (2 * np.pi))
+        X_OE = RigidTransform([0, 0, z]) @ X_OS @ X_SE(grasp)
+        e = self._tremor(t) * _tremor_scale(p.kind, (t - p.t0) / (p.t1 - p.t0))
+        X_OE = X_OE @ RigidTransform(RotationMatrix(_rotvec(e[:3])), e[3:])
+        return self._X_WO @ X_OE, p.closed
+
+
+def _tremor_scale(kind, s):
+    """A hand steadies to grasp: the tremor fades while lowering onto the head,
+    is off while settling and closing, and returns (at HELD_TREMOR) as the
+    turn gets going.
+
+    The grasp is a weld that keeps the pose it was made for, so a tremor
+    offset at the moment of closing would be snapped out in one step.
+    """
+    if kind == "lower":
+        return 1.0 - min_jerk(s)
+    if kind in ("settle", "grasp"):
+        return 0.0
+    if kind == "turn":
+        return HELD_TREMOR * min_jerk(min(1.0, 4.0 * s))
+    if kind in ("hold", "press"):
+        return HELD_TREMOR
+    return 1.0
+
+
+def _rotvec(w):
+    from pydrake.common.eigen_geometry import AngleAxis
+    angle = np.linalg.norm(w)
+    return AngleAxis(angle, w / angle if angle > 0 else np.array([0.0, 0.0, 1.0]))
+
+
+def demonstrate_screw(seed=0, threads=DEMO_THREADS, meshcat=None):
+    """One seeded screw-driving demonstration; returns (Demonstration, Recording)."""
+    rng = np.random.default_rng(seed)
+    task = ScrewTask(threads_remaining=threads)
+    X_WO = task.randomize(np.random.default_rng(seed + 1000))
+    task.threads_remaining = threads
+    phases = plan(rng, threads)
+    script = ScrewScript(phases, task, X_WO, rng, threads)
+    rec = record(task, script, script.duration, X_WO=X_WO, meshcat=meshcat)
+    t = rec.demo.t
+    onset = int(np.searchsorted(t, next(p.t0 for p in phases if p.kind == "press")))
+    boundaries = np.array([np.searchsorted(t, p.t0) for p in phases if p.kind == "turn"])
+    demo = replace(rec.demo, contact_onset=onset, boundaries=boundaries)
+    return demo, rec
