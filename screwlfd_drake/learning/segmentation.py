@@ -53,6 +53,9 @@ class Features:
     cv: np.ndarray   # (M+1, 3) prefix sums of the translation increments
     Sw: np.ndarray   # (M+1, 3, 3) prefix sums of dw dw^T
     Sv: np.ndarray   # (M+1, 3, 3) prefix sums of dv dv^T
+    nw: np.ndarray   # (M+1,) prefix counts of steps with a rotation direction
+    nv: np.ndarray   # (M+1,) ... with a translation direction
+    nm: np.ndarray   # (M+1,) ... with either (moving steps)
 
     @property
     def num_steps(self):
@@ -77,9 +80,12 @@ def direction_features(xi, config=None, rate_hz=1000.0):
     eps_v = cfg.feature_min_translation_m_s / rate_hz
     w, v = xi[:, :3], xi[:, 3:]
     dw, dv = _units(w, eps_w), _units(v, eps_v)
+    has_w, has_v = dw.any(axis=1), dv.any(axis=1)
     return Features(dw=dw, dv=dv, cw=_prefix(w), cv=_prefix(v),
                     Sw=_prefix(dw[:, :, None] * dw[:, None, :]),
-                    Sv=_prefix(dv[:, :, None] * dv[:, None, :]))
+                    Sv=_prefix(dv[:, :, None] * dv[:, None, :]),
+                    nw=_prefix(has_w.astype(float)), nv=_prefix(has_v.astype(float)),
+                    nm=_prefix((has_w | has_v).astype(float)))
 
 
 @dataclass
@@ -106,13 +112,28 @@ def _principal(S, ref):
     return -e if e @ ref < 0 else e
 
 
+# A part is present in a range only if at least this fraction of its moving
+# steps show it: a brief fluctuation absorbed into a long segment does not
+# give the segment a direction it does not have.
+MIN_PART_FRACTION = 1.0 / 3.0
+
+
 def range_directions(F, a, b, min_rotation_rad, min_translation_m):
-    """Directions of steps a..b-1; a part whose net motion is below its minimum is zero."""
+    """Directions of steps a..b-1.
+
+    A part is zero (directionless) if its net motion is below its minimum,
+    or if fewer than a third of the range's moving steps show it.
+    """
     ref_w = F.cw[b] - F.cw[a]
     ref_v = F.cv[b] - F.cv[a]
     rot, trans = float(np.linalg.norm(ref_w)), float(np.linalg.norm(ref_v))
-    w = _principal(F.Sw[b] - F.Sw[a], ref_w) if rot >= min_rotation_rad else np.zeros(3)
-    v = _principal(F.Sv[b] - F.Sv[a], ref_v) if trans >= min_translation_m else np.zeros(3)
+    moving = F.nm[b] - F.nm[a]
+    frac_w = (F.nw[b] - F.nw[a]) / moving if moving > 0 else 1.0
+    frac_v = (F.nv[b] - F.nv[a]) / moving if moving > 0 else 1.0
+    w = (_principal(F.Sw[b] - F.Sw[a], ref_w)
+         if rot >= min_rotation_rad and frac_w >= MIN_PART_FRACTION else np.zeros(3))
+    v = (_principal(F.Sv[b] - F.Sv[a], ref_v)
+         if trans >= min_translation_m and frac_v >= MIN_PART_FRACTION else np.zeros(3))
     return Directions(w, v, rot, trans)
 
 
