@@ -1,11 +1,15 @@
 """The controller sub-diagram of a skill: the execution LeafSystems wired together.
 
-    X_WE_measured ─────┬──────────────────────────────► PoseSelector ─► CartesianAdmittance ─► X_WE_command
-    wrench_E_measured ─┤  DmpSource ───────────────────►     ▲   │                ▲
-                       │  SpiralSearch (forward, blocked) ►   │   └─ start poses   │ wrench
-                       │  ScrewPrimitiveGenerator ─(ReleaseProber, reverse)─►      │
-                       │  ProgressAdmittance ◄─ axis ─┘   SkillSupervisor ─► hand.command, mode
-                       └─► ContactDetector, WrenchSafety ──► SkillSupervisor
+  pose sources                          selection         compliance
+  DmpSource ──────────────────────────┐
+  SpiralSearch (forward, if blocked) ─┼─► PoseSelector ─► CartesianAdmittance ─► X_WE_command
+  ScrewPrimitiveGenerator ─► ReleaseProber (reverse) ─┘  ▲ pose_source
+      ▲ theta        │ axis_E                              │
+  ProgressAdmittance ◄┘                              SkillSupervisor ─► hand.command, mode
+  ContactDetector, WrenchSafety, and the flags above ──────►┘
+
+The selected pose is also every source's start pose: DMP, spiral and
+primitive each begin where the command was when the supervisor switched.
 
 `build_controller_for_skill(skill, direction, config)` builds it from a
 learned Skill; `build_controller` takes the primitives in the order they

@@ -10,6 +10,10 @@ from screwlfd_drake.systems._pose import make_pose, rotvec_matrix
 from screwlfd_drake.systems.modes import AdmittanceMode
 
 
+_FROZEN, _RESET = float(AdmittanceMode.FROZEN), float(AdmittanceMode.RESET)
+_FORCE_FIRST = np.array([3, 4, 5, 0, 1, 2])  # [tau, F] -> the paper's [F, tau]
+
+
 class CartesianAdmittance(LeafSystem):
     """Corrects the desired pose by M dx'' + B dx' + K dx = w, clamped per axis.
 
@@ -50,6 +54,10 @@ class CartesianAdmittance(LeafSystem):
             raise ValueError("admittance M_diag, B_diag and K_diag need 6 entries each")
         self._limit = np.array([config.correction_limit_translation_m] * 3
                                + [config.correction_limit_rotation_rad] * 3)
+        # v+ = v + dt M^-1 (w - B v - K x), as v+ = a v + b x + c w.
+        self._a = 1.0 - period_s * self._B / self._M
+        self._b = -period_s * self._K / self._M
+        self._c = period_s / self._M
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._desired = self.DeclareAbstractInputPort(
             "X_WE_desired", AbstractValue.Make(RigidTransform()))
@@ -65,17 +73,16 @@ class CartesianAdmittance(LeafSystem):
 
     def _update(self, context, state):
         mode = self._mode.Eval(context)[0]
-        if mode == AdmittanceMode.FROZEN:
+        if mode == _FROZEN:
             return
-        if mode == AdmittanceMode.RESET:
+        if mode == _RESET:
             state.get_mutable_vector(self._correction).SetZero()
             state.get_mutable_vector(self._velocity).SetZero()
             return
-        w = self._wrench.Eval(context)
-        force_first = np.concatenate([w[3:], w[:3]])
+        force_first = self._wrench.Eval(context)[_FORCE_FIRST]
         x = context.get_discrete_state(self._correction).get_value()
         v = context.get_discrete_state(self._velocity).get_value()
-        v = v + self._dt * (force_first - self._B * v - self._K * x) / self._M
+        v = self._a * v + self._b * x + self._c * force_first
         x = x + self._dt * v
         clamped = np.abs(x) > self._limit
         if clamped.any():

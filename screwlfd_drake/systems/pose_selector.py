@@ -8,6 +8,9 @@ from screwlfd_drake.systems._pose import make_pose, pose_to_vector, vector_to_ma
 from screwlfd_drake.systems.modes import PoseSource
 
 
+_HOLD = int(PoseSource.HOLD)
+
+
 class PoseSelector(LeafSystem):
     """Selects the pose input named by `source`; HOLD repeats the last selection.
 
@@ -42,7 +45,7 @@ class PoseSelector(LeafSystem):
 
     def _selected_port(self, context):
         source = int(self._source.Eval(context)[0])
-        if source == PoseSource.HOLD:
+        if source == _HOLD:
             return None
         if not 0 <= source < len(self._inputs):
             raise ValueError(f"PoseSelector: no input for source {source}")

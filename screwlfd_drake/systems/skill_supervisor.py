@@ -126,8 +126,7 @@ class SkillSupervisor(LeafSystem):
         self._inputs = {name: self.DeclareVectorInputPort(name, 1) for name in (
             "contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation")}
         self._phase = self.DeclareAbstractState(AbstractValue.Make(Phase()))
-        ticket = {self.abstract_state_ticket(self._phase)}
-        outputs = {
+        self._fields = {
             "mode": lambda ph: ph.mode,
             "pose_source": lambda ph: ph.source,
             "primitive_index": lambda ph: ph.index,
@@ -142,14 +141,16 @@ class SkillSupervisor(LeafSystem):
             "hand.command": lambda ph: 0.0 if ph.mode in _HAND_OPEN else 1.0,
             "end_reason": lambda ph: ph.end_reason,
         }
-        for name, field in outputs.items():
-            self.DeclareVectorOutputPort(name, 1, self._output_calc(field), ticket)
+        # Each output mirrors its field in a one-element discrete state, written
+        # only when the Phase changes: state output ports cost no Python call
+        # when the other systems read them every tick.
+        initial = Phase()
+        self._mirrors = []
+        for name, field in self._fields.items():
+            index = self.DeclareDiscreteState([float(field(initial))])
+            self._mirrors.append((index, field))
+            self.DeclareStateOutputPort(name, index)
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
-
-    def _output_calc(self, field):
-        def calc(context, output):
-            output.SetAtIndex(0, float(field(context.get_abstract_state(self._phase).get_value())))
-        return calc
 
     def _flag(self, context, name):
         return self._inputs[name].Eval(context)[0]
@@ -167,6 +168,8 @@ class SkillSupervisor(LeafSystem):
             if new is None:
                 return
         state.get_mutable_abstract_state(self._phase).set_value(new)
+        for index, field in self._mirrors:
+            state.get_mutable_discrete_state(index).SetAtIndex(0, float(field(new)))
 
     def _enter(self, ph, t, mode, reason=EndReason.NONE, index=None):
         """The handover Phase into `mode`; entering PRIMITIVE starts a new epoch."""
