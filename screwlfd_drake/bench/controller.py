@@ -1,0 +1,114 @@
+"""Controller cost per 1 ms tick: every LeafSystem but the plant.
+
+The forward controller of a skill learned from a bundled demonstration,
+plus the Cartesian-to-joint stage (DiffIK), is driven by a playback of that
+same demonstration's measured pose and wrench, so it passes through its real
+modes (free space, contact, primitives) without a plant. Each tick is one
+`AdvanceTo(t + 1 ms)`, timed from outside: this is what the same diagram
+would cost per control cycle on hardware.
+"""
+
+import time
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+
+TITLE = "Controller cost per 1 ms tick (all LeafSystems but the plant)"
+
+
+class DemoPlayback(LeafSystem):
+    """A demonstration's X_WE and wrench_E as ports, sample by sample.
+
+    @system
+    name: DemoPlayback
+    output_ports:
+    - X_WE      (abstract RigidTransform)
+    - wrench_E  (6-vector [tx, ty, tz, fx, fy, fz])
+    @endsystem
+    """
+
+    def __init__(self, demo):
+        super().__init__()
+        from screwlfd_drake import geometry
+        R = geometry.quaternion_to_rotation(demo.quat_WE)
+        self._poses = [geometry.to_rigid_transform(R[i], demo.p_WE[i]) for i in range(len(R))]
+        self._wrench = np.hstack([demo.torque_E, demo.force_E])
+        self._t = demo.t - demo.t[0]
+        self.DeclareAbstractOutputPort("X_WE", lambda: AbstractValue.Make(RigidTransform()),
+                                       self._calc_pose)
+        self.DeclareVectorOutputPort("wrench_E", 6, self._calc_wrench)
+
+    def _index(self, context):
+        return min(int(np.searchsorted(self._t, context.get_time())), len(self._t) - 1)
+
+    def _calc_pose(self, context, output):
+        output.set_value(self._poses[self._index(context)])
+
+    def _calc_wrench(self, context, output):
+        output.SetFromVector(self._wrench[self._index(context)])
+
+
+def _tick_costs(demo, skill, task, seconds):
+    from screwlfd_drake.controller import build_controller_for_skill
+    from screwlfd_drake.controller_config import controller_config_for_task
+    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+    from screwlfd_drake.station.ik import solve_ik
+    from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+
+    builder = DiagramBuilder()
+    playback = builder.AddSystem(DemoPlayback(demo))
+    controller = builder.AddSystem(build_controller_for_skill(
+        skill, "forward", controller_config_for_task(task)))
+    plant, frame_E = make_control_plant()
+    q0 = solve_ik(plant, frame_E, playback._poses[0], Q_HOME)
+    stage, ik = make_pose_to_joint_stage(q0)
+    builder.AddSystem(stage)
+    builder.Connect(playback.GetOutputPort("X_WE"), controller.GetInputPort("X_WE_measured"))
+    builder.Connect(playback.GetOutputPort("wrench_E"),
+                    controller.GetInputPort("wrench_E_measured"))
+    builder.Connect(controller.GetOutputPort("X_WE_command"), stage.GetInputPort("X_WE_command"))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    ik.SetPositions(ik.GetMyMutableContextFromRoot(context), q0)
+    simulator.Initialize()
+    joint_port = stage.GetOutputPort("panda.position")
+    stage_context = stage.GetMyContextFromRoot(context)
+    mode_port = controller.GetOutputPort("mode")
+    controller_context = controller.GetMyContextFromRoot(context)
+    n = int(round(seconds / 1e-3))
+    costs = np.empty(n)
+    modes = np.empty(n, dtype=int)
+    for k in range(n):
+        start = time.perf_counter()
+        simulator.AdvanceTo((k + 1) * 1e-3)
+        joint_port.Eval(stage_context)   # the command a station would read
+        costs[k] = time.perf_counter() - start
+        modes[k] = int(mode_port.Eval(controller_context)[0])
+    return costs, modes
+
+
+def run(quick=False):
+    from screwlfd_drake.experiment import bundled_demonstration_path
+    from screwlfd_drake.demonstration import load_demonstration
+    from screwlfd_drake.learning.skill import learn
+    from screwlfd_drake.systems.modes import SkillMode
+
+    task = "peg"
+    demo = load_demonstration(bundled_demonstration_path(task, 0))
+    skill = learn(demo)
+    seconds = min(3.0 if quick else demo.t[-1] - demo.t[0], demo.t[-1] - demo.t[0])
+    costs, modes = _tick_costs(demo, skill, task, seconds)
+    us = 1e6 * costs
+    rows = [("demonstration played back", f"{task}_0, {seconds:.1f} s = {len(us)} ticks"),
+            ("median per tick", f"{np.median(us):.0f} us"),
+            ("99th percentile per tick", f"{np.percentile(us, 99):.0f} us"),
+            ("max per tick", f"{us.max():.0f} us")]
+    for mode in np.unique(modes):
+        sel = us[modes == mode]
+        rows.append((f"median in {SkillMode(mode).name} ({len(sel)} ticks)",
+                     f"{np.median(sel):.0f} us"))
+    return rows

@@ -1,0 +1,110 @@
+"""`screwlfd quickstart`: the main job on the bundled default, in one folder.
+
+Learns a skill from the bundled UNFINISHED peg demonstration (the teacher
+stopped part-way into the hole), runs it forward (insertion, past the
+demonstrated depth) and reverse (extraction) on a fixture with a pose error,
+and writes into the output folder: the skill, the segmentation plot, both
+trial plots and Meshcat replays, the diagram graph, and report.md.
+"""
+
+import time
+from pathlib import Path
+
+from screwlfd_drake.errors import UserError
+
+TASK = "peg"
+UNFINISHED = 0.6
+
+
+def add_arguments(p):
+    p.add_argument("-o", "--output", default="quickstart_out",
+                   help="folder to write into (default: quickstart_out)")
+    p.add_argument("--task", default=TASK, choices=["peg", "lock", "battery", "screw"],
+                   help="task of the bundled demonstration (default: peg)")
+    p.add_argument("--unfinished", type=float, default=UNFINISHED,
+                   help=f"fraction of the contact phase kept (default {UNFINISHED})")
+    p.add_argument("--seed", type=int, default=1, help="seed of the fixture's pose error")
+    p.add_argument("--no-html", action="store_true", help="skip the Meshcat replays")
+
+
+def _say(message):
+    print(message, flush=True)
+
+
+def run(args):
+    from screwlfd_drake.commands.diagram import render
+    from screwlfd_drake.experiment import (
+        build_diagram, bundled_demonstration_path, load_experiment_demonstration)
+    from screwlfd_drake.experiment import run_trial
+    from screwlfd_drake.experiment_config import (
+        DemonstrationSource, Experiment, SimulationSettings, validate)
+    from screwlfd_drake.learning.skill import learn, save_skill
+    from screwlfd_drake.learning.plots import plot_segmentation
+    from screwlfd_drake.trial_result import plot_trial
+
+    if not 0.0 < args.unfinished <= 1.0:
+        raise UserError(f"--unfinished must be in (0, 1], got {args.unfinished}")
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UserError(f"{out} exists and is not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    source = DemonstrationSource(teacher_seed=0, unfinished=args.unfinished)
+    experiments = {d: validate(Experiment(task=args.task, direction=d, demonstration=source,
+                                          randomization_seed=args.seed,
+                                          simulation=SimulationSettings(duration_s=60.0)))
+                   for d in ("forward", "reverse")}
+    demo_path = bundled_demonstration_path(args.task, 0)
+    _say(f"[1/4] learning from {demo_path.name}, contact phase cut to "
+         f"{100 * args.unfinished:.0f}% (an unfinished demonstration)")
+    demo = load_experiment_demonstration(experiments["forward"])
+    skill, trace = learn(demo, return_trace=True, source=str(demo_path))
+    save_skill(skill, out / "skill.yaml")
+    plot_segmentation(trace.demo, trace.segments, out / "segmentation.png",
+                      title=f"{args.task}: twist-direction segmentation (unfinished demo)")
+    for k, p in enumerate(skill.primitives):
+        _say(f"      primitive {k}: {p.kind}, theta_end {p.theta_end:.4g}")
+
+    _say("[2/4] exporting the diagram")
+    dot_path, image = render(build_diagram(experiments["forward"], skill)
+                             .diagram.GetGraphvizString(max_depth=1), out / "diagram_forward.svg")
+
+    results = {}
+    for step, direction in ((3, "forward"), (4, "reverse")):
+        _say(f"[{step}/4] simulating the {direction} skill")
+        html = None if args.no_html else str(out / f"replay_{direction}.html")
+        r = run_trial(experiments[direction], skill, html=html, progress=True)
+        plot_trial(r, out / f"trial_{direction}.png",
+                   title=f"{args.task} {direction}: {r.summary()[:90]}")
+        _say(f"      {r.summary()}")
+        results[direction] = r
+
+    wall = time.perf_counter() - start
+    report = _report(args, demo_path, skill, results, image or dot_path, wall)
+    (out / "report.md").write_text(report)
+    _say(f"done in {wall:.0f} s: {out}/report.md")
+    return 0 if all(r.success for r in results.values()) else 1
+
+
+def _report(args, demo_path, skill, results, diagram_file, wall):
+    lines = [f"# screwlfd quickstart: {args.task}", "",
+             f"Demonstration: bundled `{demo_path.name}`, contact phase truncated to "
+             f"{100 * args.unfinished:.0f}% (unfinished). Fixture pose error seed {args.seed}.",
+             "", "## Learned primitives", "",
+             "| # | kind | theta_end (demonstrated) |", "|---|---|---|"]
+    for k, p in enumerate(skill.primitives):
+        lines.append(f"| {k} | {p.kind} | {p.theta_end:.4g} |")
+    lines += ["", "## Trials", "",
+              "| direction | success | reason | duration s | peak force N | "
+              "progress reached / demonstrated |", "|---|---|---|---|---|---|"]
+    for direction, r in results.items():
+        progress = ", ".join(f"{a:.4g} / {b:.4g}" for a, b in
+                             zip(r.theta_reached, r.theta_demonstrated))
+        lines.append(f"| {direction} | {r.success} | {r.reason} | {r.duration_s:.2f} | "
+                     f"{r.peak_force_N:.1f} | {progress} |")
+    lines += ["", "Files: `skill.yaml`, `segmentation.png`, `trial_forward.png`, "
+              "`trial_reverse.png`, " + ("`replay_forward.html`, `replay_reverse.html`, "
+                                         if not args.no_html else "")
+              + f"`{Path(diagram_file).name}`.", "",
+              f"Total wall time {wall:.0f} s.", ""]
+    return "\n".join(lines)
