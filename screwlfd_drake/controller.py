@@ -28,7 +28,10 @@ exported ports:
       limit_reason       for logs and plots
 """
 
+import time
+
 import numpy as np
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from screwlfd_drake.controller_config import ControllerConfig
@@ -171,3 +174,27 @@ def _export_input(builder, name, targets):
     index = builder.ExportInput(targets[0][0].GetInputPort(targets[0][1]), name)
     for system, port in targets[1:]:
         builder.ConnectInput(index, system.GetInputPort(port))
+
+
+def controller_tick_times(controller, X_WE_measured, wrench_E_measured, ticks=2000, warmup_ticks=100):
+    """Wall time (s) of each 1 ms tick of a controller Diagram run alone.
+
+    The inputs are fixed (no plant), so this is the controller's own cost:
+    its periodic updates plus evaluating X_WE_command and hand.command once
+    per tick, as the station would. Returns an array of `ticks` durations.
+    """
+    context = controller.CreateDefaultContext()
+    controller.GetInputPort("X_WE_measured").FixValue(context, X_WE_measured)
+    controller.GetInputPort("wrench_E_measured").FixValue(context, np.asarray(wrench_E_measured, float))
+    simulator = Simulator(controller, context)
+    simulator.AdvanceTo(warmup_ticks * 1e-3)
+    command = controller.GetOutputPort("X_WE_command")
+    hand = controller.GetOutputPort("hand.command")
+    out = np.empty(ticks)
+    for k in range(ticks):
+        start = time.perf_counter()
+        simulator.AdvanceTo((warmup_ticks + k + 1) * 1e-3)
+        command.Eval(context)
+        hand.Eval(context)
+        out[k] = time.perf_counter() - start
+    return out

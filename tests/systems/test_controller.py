@@ -219,3 +219,11 @@ def test_learned_skill_reverse_extracts_and_returns_to_the_start(learned_skill):
     # The reverse DMP ends where the forward demonstration started.
     assert np.linalg.norm(run.measured() - skill.forward_dmp.p0) < 0.005
     run.assert_command_continuous(max_step_m=0.003)
+
+
+def test_tick_times_cover_every_tick():
+    from screwlfd_drake.controller import controller_tick_times
+    controller = build_controller("forward", [INSERT], LineDmp((0, 0, -0.02), 3.0))
+    times = controller_tick_times(controller, RigidTransform(TOOL_DOWN, [0, 0, 0.1]), np.zeros(6),
+                                  ticks=50, warmup_ticks=5)
+    assert times.shape == (50,) and np.all(times > 0)
