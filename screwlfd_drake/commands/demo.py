@@ -22,6 +22,19 @@ def add_arguments(p):
                    help="regenerate the bundled demonstrations of TASK (seeds 0-4)")
 
 
+def _save_compact(demo, path):
+    """The bundled files: the .npz format with float32 samples (a quarter of
+    the size after compression; 1 ms and 0.1 um resolution are kept)."""
+    import numpy as np
+    from screwlfd_drake.demonstration import atomic_write
+
+    data = {k: np.asarray(getattr(demo, k), np.float32)
+            for k in ("t", "p_WE", "quat_WE", "force_E", "torque_E")}
+    data["boundaries"] = np.asarray(demo.boundaries, np.int64)
+    data["contact_onset"] = np.int64(demo.contact_onset)
+    atomic_write(path, lambda f: np.savez_compressed(f, **data), binary=True)
+
+
 def run(args):
     from screwlfd_drake.demonstration import save_demonstration
     from screwlfd_drake.paths import DATA_DIR
@@ -43,7 +56,10 @@ def run(args):
         if not report.success:
             raise UserError(f"the {args.task} demonstration (seed {seed}) did not reach the "
                             f"task's success state; nothing written")
-        save_demonstration(demo, path)
+        if args.bundled:
+            _save_compact(demo, path)
+        else:
+            save_demonstration(demo, path)
         print(f"{path}: {demo.num_samples} samples, {demo.t[-1]:.2f} s, contact onset at "
               f"sample {demo.contact_onset} ({report.onset_force_N:.1f} N), peak "
               f"{report.peak_force_N:.1f} N, simulated at {report.real_time_factor:.2f}x real time")

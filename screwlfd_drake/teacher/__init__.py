@@ -119,7 +119,13 @@ def _to_demonstration(teacher, logs, context):
         R[k], p[k] = X.rotation().matrix(), X.translation()
     phases = teacher.phases
     guarded = next(i for i, ph in enumerate(phases) if ph.until_contact_N > 0)
-    onset = int(np.argmax(phase > guarded))
+    switch = int(np.argmax(phase > guarded))
+    # The logged phase changes one sample after the reading that ended the
+    # guarded move; the onset is that reading.
+    force = np.linalg.norm(w[:, 3:], axis=1)
+    onset = switch
+    while onset > 0 and force[onset - 1] >= phases[guarded].until_contact_N:
+        onset -= 1
     starts = [onset] + [int(np.argmax(phase >= i)) for i, ph in enumerate(phases) if ph.segment_start]
     # Drop the sample at t = 0 duplicated by the logger's initial publish, if any.
     keep = np.concatenate([[True], np.diff(t) > 0])

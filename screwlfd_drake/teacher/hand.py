@@ -57,7 +57,7 @@ class TeacherHand(LeafSystem):
         self._period = period
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         x0 = np.zeros(15)
-        x0[_TREMOR] = 1.0
+        x0[_TREMOR] = 0.0   # the tremor fades in: a step at t = 0 would jolt the arm
         x0[_ANCHOR_P] = X_OE0.translation()
         x0[_ANCHOR_R] = _rotvec(X_OE0.rotation())
         self._state = self.DeclareDiscreteState(x0)

@@ -1,0 +1,62 @@
+"""Simulation speed: real-time factor of the station per task, and what limits it.
+
+Three measurements per task: the station alone holding the arm still (the
+plant with SAP, the F/T sensor, hand and pose systems), the teacher's full
+demonstration (station + DiffIK + the Python TeacherHand at 1 kHz), and,
+under cProfile, the share of the demonstration's time spent inside our
+Python LeafSystem callbacks (cProfile slows Python, so that share is an
+upper bound).
+"""
+
+import cProfile
+import pstats
+import time
+
+TITLE = "Simulation (station real-time factor)"
+TASKS = ["peg", "lock"]
+
+
+def station_rtf(task_name, duration):
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+    from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
+    from screwlfd_drake.tasks import make_task
+
+    builder = DiagramBuilder()
+    station = build_sim_station(make_task(task_name), builder=builder)
+    q = builder.AddSystem(ConstantVectorSource(station.q0))
+    builder.Connect(q.get_output_port(), station.diagram.GetInputPort("panda.position"))
+    simulator = make_simulator(builder.Build(), station)
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    return duration / (time.perf_counter() - start)
+
+
+def python_share(task_name, seed):
+    """Fraction of a demonstration's wall time inside screwlfd_drake Python code."""
+    from screwlfd_drake.teacher import record_demonstration
+    profile = cProfile.Profile()
+    profile.enable()
+    record_demonstration(task_name, seed)
+    profile.disable()
+    stats = pstats.Stats(profile)
+    total = stats.total_tt
+    ours = sum(tt for (file, _, _), (_, _, tt, _, _) in stats.stats.items()
+               if "screwlfd_drake" in file and "/bench/" not in file)
+    return ours / total
+
+
+def run(quick):
+    from screwlfd_drake.teacher import record_demonstration
+    rows = []
+    for name in TASKS:
+        rows.append((f"{name}: station alone, arm held still (1 ms SAP, F/T, hand)",
+                     f"{station_rtf(name, 1.0 if quick else 3.0):.2f}x real time"))
+        demo, report = record_demonstration(name, 0)
+        rows.append((f"{name}: teacher demonstration, station + DiffIK + TeacherHand "
+                     f"({report.duration_s:.1f} s simulated)",
+                     f"{report.real_time_factor:.2f}x real time"))
+        if not quick:
+            rows.append((f"{name}: wall time inside our Python systems (cProfile, upper bound)",
+                         f"{100 * python_share(name, 0):.0f} %"))
+    return rows

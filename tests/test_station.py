@@ -1,0 +1,106 @@
+"""The simulated station: its port list, holding still, the pose stage, grasp and release."""
+
+import numpy as np
+import pytest
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import DiagramBuilder, PortDataType
+from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
+
+from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+from screwlfd_drake.station.config import StationConfig, load_station_config
+from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
+from screwlfd_drake.tasks import make_task
+
+
+@pytest.fixture(scope="module")
+def peg_station():
+    return build_sim_station(make_task("peg"))
+
+
+def test_ports_are_exactly_the_station_contract(peg_station):
+    d = peg_station.diagram
+    inputs = {d.get_input_port(i).get_name(): d.get_input_port(i) for i in range(d.num_input_ports())}
+    outputs = {d.get_output_port(i).get_name(): d.get_output_port(i) for i in range(d.num_output_ports())}
+    assert set(inputs) == {"panda.position", "hand.command"}
+    assert set(outputs) == {"panda.state_estimated", "X_WE_measured", "wrench_E_measured", "hand.state"}
+    assert inputs["panda.position"].size() == 7
+    assert inputs["hand.command"].size() == 1
+    assert outputs["panda.state_estimated"].size() == 14
+    assert outputs["wrench_E_measured"].size() == 6
+    assert outputs["hand.state"].size() == 2
+    assert outputs["X_WE_measured"].get_data_type() == PortDataType.kAbstractValued
+    context = d.CreateDefaultContext()
+    assert isinstance(outputs["X_WE_measured"].Eval(context), RigidTransform)
+
+
+def test_config_loads_from_yaml():
+    c = load_station_config(data="{time_step: 0.002, ft_sensor: {force_noise_std: 0.1}}")
+    assert c.time_step == 0.002 and c.ft_sensor.force_noise_std == 0.1
+    assert c.joint_stiffness == StationConfig().joint_stiffness
+
+
+def _run(station, builder, duration):
+    diagram = builder.Build()
+    simulator = make_simulator(diagram, station)
+    simulator.AdvanceTo(duration)
+    return simulator, diagram
+
+
+def test_holding_the_start_configuration_keeps_E_still():
+    builder = DiagramBuilder()
+    station = build_sim_station(make_task("peg"), builder=builder)
+    s = station.diagram
+    q = builder.AddSystem(ConstantVectorSource(station.q0))
+    builder.Connect(q.get_output_port(), s.GetInputPort("panda.position"))
+    simulator, _ = _run(station, builder, 0.5)
+    sc = s.GetMyContextFromRoot(simulator.get_context())
+    X = s.GetOutputPort("X_WE_measured").Eval(sc)
+    # Only the held peg's weight (0.1 kg) sags the stiff joints.
+    assert np.linalg.norm(X.translation() - station.X_WE0.translation()) < 5e-4
+    np.testing.assert_allclose(s.GetOutputPort("panda.state_estimated").Eval(sc)[:7], station.q0,
+                               atol=2e-3)
+    np.testing.assert_allclose(s.GetOutputPort("wrench_E_measured").Eval(sc), np.zeros(6), atol=0.05)
+
+
+def test_pose_command_through_the_cartesian_stage():
+    builder = DiagramBuilder()
+    station = build_sim_station(make_task("peg"), builder=builder)
+    s = station.diagram
+    stage, ik = make_pose_to_joint_stage(station.q0)
+    builder.AddSystem(stage)
+    target = RigidTransform(station.X_WE0.rotation(), station.X_WE0.translation() + [0.03, -0.02, 0.01])
+    src = builder.AddSystem(ConstantValueSource(AbstractValue.Make(target)))
+    builder.Connect(src.get_output_port(), stage.GetInputPort("X_WE_command"))
+    builder.Connect(stage.GetOutputPort("panda.position"), s.GetInputPort("panda.position"))
+    diagram = builder.Build()
+    simulator = make_simulator(diagram, station)
+    ik.SetPositions(ik.GetMyMutableContextFromRoot(simulator.get_mutable_context()), station.q0)
+    simulator.AdvanceTo(1.0)
+    X = s.GetOutputPort("X_WE_measured").Eval(s.GetMyContextFromRoot(simulator.get_context()))
+    assert np.linalg.norm(X.translation() - target.translation()) < 1e-3
+    assert X.rotation().InvertAndCompose(target.rotation()).ToAngleAxis().angle() < 1e-2
+
+
+def test_release_drops_the_object_and_closing_regrasps_it():
+    builder = DiagramBuilder()
+    station = build_sim_station(make_task("peg"), builder=builder)
+    s = station.diagram
+    q = builder.AddSystem(ConstantVectorSource(station.q0))
+    builder.Connect(q.get_output_port(), s.GetInputPort("panda.position"))
+    hand = builder.AddSystem(ConstantVectorSource([0.0]))
+    builder.Connect(hand.get_output_port(), s.GetInputPort("hand.command"))
+    diagram = builder.Build()
+    simulator = make_simulator(diagram, station)
+    context = simulator.get_mutable_context()
+    plant, peg = station.plant, station.plant.GetBodyByName("peg")
+    z0 = plant.EvalBodyPoseInWorld(station.plant_context(context), peg).translation()[2]
+    simulator.AdvanceTo(0.1)
+    pc = station.plant_context(context)
+    assert station.grasp.active(pc) == []
+    assert s.GetOutputPort("hand.state").Eval(s.GetMyContextFromRoot(context))[1] == 0.0
+    assert plant.EvalBodyPoseInWorld(pc, peg).translation()[2] < z0 - 0.02   # it fell
+    # Closing again far from the peg grasps nothing (out of reach).
+    hand.get_mutable_source_value(hand.GetMyMutableContextFromRoot(context)).SetFromVector([1.0])
+    simulator.AdvanceTo(0.12)
+    assert station.grasp.active(station.plant_context(context)) == []

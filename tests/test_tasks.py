@@ -1,0 +1,102 @@
+"""Tasks: success checks on done and not-done states, the lock's latch, randomization."""
+
+import numpy as np
+import pytest
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.station.sim_station import build_sim_station
+from screwlfd_drake.tasks import make_task
+from screwlfd_drake.tasks.lock import FULL_DEPTH, OPEN_ANGLE, TIP_IN_K
+from screwlfd_drake.tasks.lock_latch import LockLatch
+
+
+def start_context(name, reverse):
+    station = build_sim_station(make_task(name), reverse=reverse)
+    context = station.diagram.CreateDefaultContext()
+    station.set_initial_state(context)
+    return station, station.plant_context(context)
+
+
+@pytest.mark.parametrize("name", ["peg", "lock"])
+def test_success_checks_on_start_and_done_states(name):
+    station, pc = start_context(name, reverse=False)
+    task, plant = station.task, station.plant
+    assert not task.forward_success(plant, pc)        # forward start: nothing done yet
+    station, pc = start_context(name, reverse=True)
+    task, plant = station.task, station.plant
+    assert task.forward_success(plant, pc)            # reverse start = forward goal
+    assert not task.reverse_success(plant, pc)
+
+
+def test_peg_depth_and_lock_angle_measures():
+    station, pc = start_context("peg", reverse=True)
+    assert station.task.depth(station.plant, pc) == pytest.approx(0.024, abs=1e-6)
+    station, pc = start_context("lock", reverse=True)
+    task, plant = station.task, station.plant
+    assert task.angle(plant, pc) == pytest.approx(OPEN_ANGLE)
+    assert task.key_depth(plant, pc) == pytest.approx(FULL_DEPTH, abs=1e-6)
+    # Turned back but still inserted: not reverse success yet.
+    plant.GetJointByName("lock_plug").set_angle(pc, 0.0)
+    assert not task.reverse_success(plant, pc)
+    assert not task.forward_success(plant, pc)
+
+
+def _latch_output(depth, angle=0.7, rate=0.3):
+    housing = RigidTransform([0.5, 0, 0.1])
+    # The key's tip `depth` below the entrance, pointing down.
+    from pydrake.math import RotationMatrix
+    X_WK = housing @ RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0, 0, TIP_IN_K - depth])
+
+    class Body:
+        def __init__(self, i):
+            self._i = i
+
+        def index(self):
+            return self._i
+    latch = LockLatch(Body(0), Body(1), [0, 0, TIP_IN_K], FULL_DEPTH - 0.001, kp=20.0, spring=0.01)
+    context = latch.CreateDefaultContext()
+    latch.GetInputPort("body_poses").FixValue(context, AbstractValue.Make([housing, X_WK]))
+    latch.GetInputPort("plug_state").FixValue(context, [angle, rate])
+    return latch.get_output_port().Eval(context)
+
+
+def test_latch_holds_the_plug_until_the_key_is_fully_in():
+    np.testing.assert_allclose(_latch_output(depth=0.010), [0.0, 0.0])
+    np.testing.assert_allclose(_latch_output(depth=FULL_DEPTH - 0.002), [0.0, 0.0])
+    # Fully in: the set point trails the plug, leaving only the weak spring.
+    out = _latch_output(depth=FULL_DEPTH)
+    assert out[1] == pytest.approx(0.3)
+    assert 20.0 * (out[0] - 0.7) == pytest.approx(-0.01 * 0.7)
+
+
+def test_randomize_is_seeded_and_small():
+    task = make_task("peg")
+    nominal = task.default_object_pose()
+    a = task.randomize(np.random.default_rng(5))
+    b = task.randomize(np.random.default_rng(5))
+    c = task.randomize(np.random.default_rng(6))
+    assert a.IsExactlyEqualTo(b) and not a.IsExactlyEqualTo(c)
+    offsets = [task.randomize(np.random.default_rng(s)) for s in range(200)]
+    d = np.array([np.linalg.norm((X.translation() - nominal.translation())[:2]) for X in offsets])
+    angle = np.array([np.degrees(X.rotation().InvertAndCompose(nominal.rotation()).ToAngleAxis().angle())
+                      for X in offsets])
+    assert 0.001 < np.median(d) < 0.005 and d.max() < 0.015          # a few mm
+    assert 0.5 < np.median(angle) < 3.0 and angle.max() < 8.0        # a few degrees
+    assert all(X.translation()[2] == nominal.translation()[2] for X in offsets)
+
+
+def test_wrench_limits_from_parameters():
+    peg, lock = make_task("peg"), make_task("lock")
+    ok = np.array([[0.1, 0.1, 0.2, 3.0, 1.0, -10.0]])
+    assert peg.within_wrench_limits(ok) and lock.within_wrench_limits(ok)
+    twist = np.array([[0.0, 0.0, 0.8, 0.0, 0.0, -5.0]])
+    assert peg.within_wrench_limits(twist) and not lock.within_wrench_limits(twist, "lock_rotation")
+    push = np.array([[0.0, 0.0, 0.0, 20.0, 0.0, -20.0]])
+    assert not peg.within_wrench_limits(push)
+
+
+def test_unknown_task_is_a_user_error():
+    with pytest.raises(UserError, match="unknown task"):
+        make_task("dishwasher")

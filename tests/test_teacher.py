@@ -1,0 +1,124 @@
+"""The teacher: phase switching, a short run in the station, full demos (slow), bundled data."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from screwlfd_drake.demonstration import load_demonstration
+from screwlfd_drake.paths import DATA_DIR
+from screwlfd_drake.station.sim_station import make_simulator
+from screwlfd_drake.tasks import make_task
+from screwlfd_drake.teacher import build_teacher_diagram, record_demonstration
+from screwlfd_drake.teacher.hand import TeacherHand
+from screwlfd_drake.teacher.motion import Tremor, skewed_progress
+from screwlfd_drake.teacher.script import CONTACT_N, Phase
+
+
+def test_progress_is_bell_shaped_and_skewable():
+    s = np.linspace(0, 1, 1001)
+    for skew in (0.7, 1.0, 1.4):
+        k = skewed_progress(s, skew)
+        assert k[0] == 0 and k[-1] == pytest.approx(1) and np.all(np.diff(k) >= 0)
+    peak = [s[np.argmax(np.diff(skewed_progress(s, skew)))] for skew in (0.7, 1.0, 1.4)]
+    assert peak[0] > peak[1] > peak[2] or peak[0] < peak[1] < peak[2]
+    assert peak[1] == pytest.approx(0.5, abs=0.01)
+
+
+def test_tremor_amplitude():
+    tremor = Tremor(np.random.default_rng(0))
+    x = np.array([tremor(t) for t in np.arange(0, 20, 1e-3)])
+    np.testing.assert_allclose(x[:, 3:].std(axis=0), 1e-4, rtol=0.3)
+    np.testing.assert_allclose(np.degrees(x[:, :3].std(axis=0)), 0.1, rtol=0.3)
+
+
+def test_guarded_phase_ends_on_contact_force():
+    down = lambda A: RigidTransform(A.rotation(), A.translation() - [0, 0, 0.01])
+    phases = [Phase("touch", 1.0, down, until_contact_N=CONTACT_N), Phase("hold", 0.5)]
+    hand = TeacherHand(phases, RigidTransform(), RigidTransform(), lambda t: np.zeros(6))
+    context = hand.CreateDefaultContext()
+    port = hand.GetInputPort("wrench_E")
+    port.FixValue(context, np.zeros(6))
+    def step(t):
+        context.SetTime(t)
+        context.SetDiscreteState(hand.EvalUniquePeriodicDiscreteUpdate(context).value())
+    for k in range(5):
+        step(k * 1e-3)
+    assert hand.GetOutputPort("phase").Eval(context)[0] == 0
+    port.FixValue(context, [0, 0, 0, 0.0, 1.0, -2.6])   # |F| = 2.79 N
+    step(0.006)
+    assert hand.GetOutputPort("phase").Eval(context)[0] == 1
+    z = hand.GetOutputPort("X_WE_command").Eval(context).translation()[2]
+    assert z == pytest.approx(-0.01 * 0.006, abs=2e-5)   # stopped where contact was felt
+
+
+def test_short_teacher_run_reaches_contact():
+    """The peg teacher's first seconds in the station: free space, then contact."""
+    task = make_task("peg")
+    diagram, station, teacher, logs = build_teacher_diagram(task, seed=1)
+    simulator = make_simulator(diagram, station)
+    station.diff_ik.SetPositions(station.diff_ik.GetMyMutableContextFromRoot(
+        simulator.get_mutable_context()), station.q0)
+    context = simulator.get_mutable_context()
+    tc = teacher.GetMyContextFromRoot(context)
+    guarded = next(i for i, p in enumerate(teacher.phases) if p.until_contact_N > 0)
+    while teacher.GetOutputPort("phase").Eval(tc)[0] <= guarded and context.get_time() < 8.0:
+        simulator.AdvanceTo(context.get_time() + 0.1)
+    phase = logs["phase"].FindLog(context).data()[0]
+    wrench = logs["wrench"].FindLog(context).data().T
+    force = np.linalg.norm(wrench[:, 3:], axis=1)
+    switch = int(np.argmax(phase > guarded))
+    assert switch > 0
+    # The switch follows the first reading at or above the threshold by at
+    # most a sample; everything before that reading is free space.
+    first = int(np.argmax(force >= CONTACT_N))
+    assert switch - 1 <= first <= switch
+    assert force[:first].max() < CONTACT_N
+
+
+def check_demo(task_name, demo, report):
+    task = make_task(task_name)
+    assert report.success
+    f = demo.force_norm()
+    assert f.max() < task.wrench_limits[next(iter(task.wrench_limits))]["force_limit_N"]
+    assert f[demo.contact_onset] >= CONTACT_N and f[:demo.contact_onset].max() < CONTACT_N
+    assert np.allclose(np.diff(demo.t), 1e-3, atol=1e-6)
+    assert demo.boundaries[0] == demo.contact_onset and np.all(np.diff(demo.boundaries) > 0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["peg", "lock"])
+def test_full_demonstration(name, tmp_path):
+    demo, report = record_demonstration(name, seed=7, html=tmp_path / "replay.html")
+    check_demo(name, demo, report)
+    html = (tmp_path / "replay.html").read_text()
+    assert "meshcat" in html.lower() and len(html) > 100_000
+
+
+@pytest.mark.parametrize("name", ["peg", "lock"])
+@pytest.mark.parametrize("seed", range(5))
+def test_bundled_demonstrations(name, seed):
+    path = DATA_DIR / f"{name}_{seed}.npz"
+    assert path.stat().st_size < 700_000
+    demo = load_demonstration(path)
+    assert demo.num_samples > 5000 and demo.contact_onset is not None
+    assert len(demo.boundaries) == (1 if name == "peg" else 2)
+    f = demo.force_norm()
+    assert f[demo.contact_onset] >= CONTACT_N and f[:demo.contact_onset].max() < CONTACT_N
+    assert f.max() < 25.0
+    assert np.allclose(np.diff(demo.t), 1e-3, atol=1e-5)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--unfinished", "1.5", "-o", "x.npz"], "--unfinished must be in (0, 1]"),
+    (["-o", "x.txt"], "unknown demonstration format"),
+    ([], "give -o FILE"),
+])
+def test_demo_command_rejects_bad_input(args, message, tmp_path):
+    out = subprocess.run([sys.executable, "-m", "screwlfd_drake.cli", "demo", "peg", *args],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2
+    assert message in out.stderr and "Traceback" not in out.stderr
+    assert not (tmp_path / "x.npz").exists()
