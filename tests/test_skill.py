@@ -111,3 +111,19 @@ def test_learning_config_from_dict():
     assert cfg.segmentation.block_length_samples == 200 and cfg.screw_fit.solver == "ipopt"
     with pytest.raises(UserError, match="learning.segmentation.nope: unknown key"):
         LearningConfig.from_dict({"segmentation": {"nope": 1}})
+
+
+def test_a_contact_phase_without_motion_gives_no_primitive():
+    demo, truth = make_demonstration([], seed=1)
+    skill = learn(demo)
+    assert skill.primitives == []
+    assert skill.provenance["segments_without_motion"] == [[truth.contact_onset, truth.contact_end]]
+
+
+def test_a_demonstration_starting_in_contact_has_no_dmp():
+    from screwlfd_drake.demonstration import slice_demo
+
+    demo, truth = random_demonstration(0)
+    skill = learn(validate(slice_demo(demo, truth.contact_onset, demo.num_samples)))
+    assert skill.forward_dmp is None and skill.reverse_dmp is None
+    assert len(skill.primitives) == len(truth.motions)

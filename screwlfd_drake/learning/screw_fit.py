@@ -206,7 +206,7 @@ def _solve(prog, x, x0, cfg):
     solver = _solver(cfg.solver)
     opts = SolverOptions()
     if isinstance(solver, SnoptSolver):
-        opts.SetOption(solver.solver_id(), "Major optimality tolerance", 1e-8)
+        opts.SetOption(solver.solver_id(), "Major optimality tolerance", 1e-6)
         opts.SetOption(solver.solver_id(), "Major feasibility tolerance", 1e-10)
         opts.SetOption(solver.solver_id(), "Major iterations limit", 500)
     elif isinstance(solver, IpoptSolver):

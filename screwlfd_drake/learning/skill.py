@@ -27,7 +27,7 @@ from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
 from screwlfd_drake.learning.contact import alignment_check
 from screwlfd_drake.learning.dmp import CartesianDmp
-from screwlfd_drake.learning.screw_fit import Primitive, fit_segment
+from screwlfd_drake.learning.screw_fit import Primitive, accumulated_rotation, fit_segment
 from screwlfd_drake.learning.segmentation import contact_grasp_intervals, segment
 from screwlfd_drake.learning.smoothing import smooth_pieces
 
@@ -253,9 +253,16 @@ def learn(demo, config=None, return_trace=False, source=None):
         index = np.arange(onset, end)
     local = segment(R_c, p_c, cfg, rate_hz=rate, smoothed=True)
     lap("segmentation")
-    prims, seg_info = [], []
+    prims, seg_info, skipped = [], [], []
+    min_rot = 2 * np.deg2rad(cfg.segmentation.small_motion_rotation_deg)
+    min_trans = 2 * cfg.segmentation.small_motion_translation_m
     for a, b in local:
         hi = min(b + 1, len(p_c))  # the first pose of the next segment closes this one
+        if (np.linalg.norm(p_c[hi - 1] - p_c[a]) < min_trans
+                and accumulated_rotation(R_c[a:hi], p_c[a:hi]) < min_rot):
+            # No motion to speak of (a contact phase that only presses): no primitive.
+            skipped.append([int(index[a]), int(index[b - 1]) + 1])
+            continue
         prim, report = fit_segment(t_c[a:hi], R_c[a:hi], p_c[a:hi], cfg.screw_fit)
         prims.append(prim)
         start_W = {"p": p_c[a], "quat_wxyz": geometry.rotation_to_quaternion(R_c[a])}
@@ -273,6 +280,7 @@ def learn(demo, config=None, return_trace=False, source=None):
         "contact_samples": [int(onset), int(end)],
         "regrasp_intervals": [list(iv) for iv in intervals] if len(intervals) > 1 else [],
         "segments": seg_info,
+        "segments_without_motion": skipped,
         "screwlfd_version": __version__,
         "learning_time_s": {k: round(v, 6) for k, v in timings.items()},
     }
