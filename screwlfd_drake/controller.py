@@ -82,8 +82,10 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     API), or None for a skill without free-space motion (the forward skill
     then starts in contact, the reverse one ends at release).
     needs_alignment: forward only, run the re-alignment and spiral search at
-    contact; insertion_direction_W is then the world direction the tool's z
-    axis is turned onto (None keeps its orientation). approach_axis_E:
+    contact (and, with config.supervisor.early_stall_fraction > 0, when the
+    first primitive stalls early); insertion_direction_W is the world
+    direction the tool's z axis is then turned onto (None keeps its
+    orientation). approach_axis_E:
     forward only, the EE axis of the guarded approach after the DMP ends
     (None: no guarded approach).
     """
@@ -93,9 +95,11 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     dt = config.timestep_s
     b = DiagramBuilder()
     add = b.AddNamedSystem
+    fraction = config.supervisor.early_stall_fraction
+    early_stall = fraction * abs(float(primitives[0].theta_end)) if forward and fraction > 0 else None
     supervisor = add("supervisor", SkillSupervisor(
         direction, len(primitives), needs_alignment and forward, config.regrasp, config.supervisor, dt,
-        free_space=dmp is not None))
+        free_space=dmp is not None, early_stall_theta=early_stall))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt))
     progress = add("progress_admittance", ProgressAdmittance(
@@ -139,7 +143,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         wire(contact, "contact", supervisor, "contact")
         wire(generator, "X_WE_desired", selector, "X_WE_primitive")
         b.ExportOutput(contact.GetOutputPort("contact"), "contact")
-        if needs_alignment:
+        wire(generator, "theta_measured", supervisor, "theta_measured")
+        if needs_alignment or early_stall is not None:
             spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt))
             wrench_inputs.append((spiral, "wrench_E"))
             b.Connect(selected, spiral.GetInputPort("X_WE_start"))

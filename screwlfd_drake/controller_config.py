@@ -122,6 +122,13 @@ class SupervisorConfig:
     timeout_s: float = 120.0
     # Ours: if the DMP ends without contact, wait this long before giving up.
     no_contact_grace_s: float = 1.0
+    # Ours, off by default (the paper has no such rule): a first forward
+    # primitive whose measured progress stalls below this fraction of its
+    # demonstrated theta_end is taken as blocked: spiral search, then the
+    # primitive again (see SkillSupervisor). 0.2 rescues a demonstration
+    # whose short slide into the hole the segmentation merged away; but a
+    # run already at the end of travel at contact then searches in vain.
+    early_stall_fraction: float = 0.0
 
 
 @dataclass

@@ -42,6 +42,7 @@ class ScrewPrimitiveGenerator(LeafSystem):
     - X_WE_desired
     - axis_E
     - rotation
+    - theta_measured
     @endsystem
 
     - theta: progress of the active primitive (ProgressAdmittance).
@@ -59,6 +60,11 @@ class ScrewPrimitiveGenerator(LeafSystem):
       the measured EE frame; for a translation q_E = 0 (moments about E).
     - rotation: the rotation about the axis since T0 was latched, theta for
       screw primitives and 0 for translations (the regrasp trigger).
+    - theta_measured: the progress the measured pose has made from T0: the
+      displacement along s (translation) or the rotation about s (screw,
+      in (-pi, pi]).
+      Unlike theta it excludes what the admittance took back, so it tells a
+      blocked primitive from one that moved.
 
     Primitives come from the constructor in execution order (for a reverse
     skill: reversed and negated), objects with the fields of
@@ -94,6 +100,9 @@ class ScrewPrimitiveGenerator(LeafSystem):
             "axis_E", 6, self._calc_axis,
             {latch_ticket, self.input_port_ticket(self._measured.get_index())})
         self.DeclareVectorOutputPort("rotation", 1, self._calc_rotation, {latch_ticket, theta_ticket})
+        self.DeclareVectorOutputPort(
+            "theta_measured", 1, self._calc_theta_measured,
+            {latch_ticket, self.input_port_ticket(self._measured.get_index())})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
@@ -138,3 +147,15 @@ class ScrewPrimitiveGenerator(LeafSystem):
     def _calc_rotation(self, context, output):
         _, axis, _, _ = self._latched(context)
         output.SetAtIndex(0, self._theta.Eval(context)[0] if axis.screw else 0.0)
+
+    def _calc_theta_measured(self, context, output):
+        _, axis, R0, p0 = self._latched(context)
+        X_WE = self._measured.Eval(context)
+        if axis.screw:
+            R = R0.T @ X_WE.rotation().matrix()
+            # Rotation about s: the angle of R's twist part, robust at any angle.
+            c = np.trace(R) - axis.s @ R @ axis.s  # 2 cos(angle) for a pure rotation about s
+            sn = axis.s @ np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+            output.SetAtIndex(0, float(np.arctan2(sn, c)))
+        else:
+            output.SetAtIndex(0, float(axis.s @ (R0.T @ (X_WE.translation() - p0))))

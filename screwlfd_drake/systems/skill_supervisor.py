@@ -41,6 +41,7 @@ class Phase(NamedTuple):
     pending_rewind: float = 0.0
     end_reason: EndReason = EndReason.NONE
     mark: float = math.nan       # when the forward DMP was first seen done
+    searched: bool = False       # the spiral search has run
 
     def __deepcopy__(self, memo):
         # Drake clones abstract state by deepcopy twice a tick; an immutable
@@ -61,6 +62,7 @@ class SkillSupervisor(LeafSystem):
     - abort
     - dmp_done
     - rotation
+    - theta_measured
     output_ports:
     - mode
     - pose_source
@@ -79,7 +81,8 @@ class SkillSupervisor(LeafSystem):
     Inputs are the 1-vector flags of the other systems (ContactDetector
     contact, SpiralSearch status, ProgressAdmittance done, ReleaseProber
     released, WrenchSafety abort, DmpSource done, ScrewPrimitiveGenerator
-    rotation); an input a direction never reads may stay unconnected
+    rotation and theta_measured); an input a direction never reads
+    may stay unconnected
     (forward never reads `released`, reverse never `contact` nor
     `spiral_status`). Outputs: `mode` a SkillMode, `pose_source` a
     PoseSource for the PoseSelector, the active primitive's index and epoch
@@ -98,7 +101,16 @@ class SkillSupervisor(LeafSystem):
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
     (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
     primitive again from the new pose. From any mode: SAFE_HOLD on abort,
-    TIMEOUT after timeout_s; both hold the last pose. `free_space` False
+    TIMEOUT after timeout_s; both hold the last pose.
+
+    Early stall (ours, beyond the paper): the demonstration's alignment
+    check can miss a blocked approach, e.g. when the demonstrator slid over
+    the surface into the hole by less than the segmentation keeps. So if
+    the first forward primitive stalls before the measured pose has made
+    `early_stall_theta` of progress, the approach is taken as blocked after all: one
+    spiral search, then the first primitive again. None disables this.
+
+    `free_space` False
     (a skill whose demonstration starts in contact, so it has no DMP): the
     forward skill starts at PRIMITIVE 0 and the reverse one is DONE once
     released.
@@ -111,7 +123,7 @@ class SkillSupervisor(LeafSystem):
     """
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
-                 config=SupervisorConfig(), period_s=1e-3, free_space=True):
+                 config=SupervisorConfig(), period_s=1e-3, free_space=True, early_stall_theta=None):
         super().__init__()
         if direction not in ("forward", "reverse"):
             raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -121,10 +133,12 @@ class SkillSupervisor(LeafSystem):
         self._has_dmp = bool(free_space)
         self._n = int(n_primitives)
         self._align = bool(needs_alignment)
+        self._early_stall = None if early_stall_theta is None else float(early_stall_theta)
         self._regrasp = regrasp
         self._config = config
         self._inputs = {name: self.DeclareVectorInputPort(name, 1) for name in (
-            "contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation")}
+            "contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation",
+            "theta_measured")}
         self._phase = self.DeclareAbstractState(AbstractValue.Make(Phase()))
         self._fields = {
             "mode": lambda ph: ph.mode,
@@ -178,7 +192,7 @@ class SkillSupervisor(LeafSystem):
         return Phase(mode=mode, epoch=ph.epoch + primitive, index=ph.index if index is None else index,
                      entry_time=t, handover=True, source=ph.source, pending_source=_SOURCE[mode],
                      rewind=ph.rewind, pending_rewind=ph.rewind if keeps_rewind else 0.0,
-                     end_reason=reason)
+                     end_reason=reason, searched=ph.searched or mode == SkillMode.SPIRAL_SEARCH)
 
     def _next(self, ph, context, t):
         """The next Phase, or None to stay."""
@@ -243,8 +257,14 @@ class SkillSupervisor(LeafSystem):
                 return self._enter(ph, t, SkillMode.RELEASED)
             return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
         if stalled:
+            if self._blocked_early(ph, context):
+                return self._enter(ph, t, SkillMode.SPIRAL_SEARCH)
             if not last:
                 return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
             reason = EndReason.COMPLETED if self._forward else EndReason.STALLED
             return self._enter(ph, t, SkillMode.DONE, reason)
         return None
+
+    def _blocked_early(self, ph, context):
+        return (self._forward and self._early_stall is not None and ph.index == 0
+                and not ph.searched and self._flag(context, "theta_measured") < self._early_stall)

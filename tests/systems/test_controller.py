@@ -135,6 +135,23 @@ def test_forward_blocked_approach_finds_the_offset_hole_by_spiral_search():
     run.assert_command_continuous()
 
 
+def test_forward_stall_on_the_rim_beside_the_hole_falls_back_to_the_spiral_search():
+    # The demonstration looked unblocked (no alignment flag), but here the
+    # DMP ends 3 mm beside the hole: the insertion stalls at once on the rim.
+    config = controller_config_for_task("peg")
+    config.supervisor.early_stall_fraction = 0.2
+    X0 = RigidTransform(TOOL_DOWN, [0.003, 0.0, 0.010])
+    controller = build_controller("forward", [INSERT], LineDmp((0, 0, -0.02), 3.0), config,
+                                  insertion_direction_W=(0, 0, -1))
+    world = HoleWorld(centre=(0.0, 0.0), clearance=0.001, depth=0.010)
+    run = Run(controller, X0, world, 60.0)
+    first_primitive = run.modes.index(SkillMode.PRIMITIVE)
+    assert SkillMode.SPIRAL_SEARCH in run.modes[first_primitive:]
+    assert run.end_reason() == EndReason.COMPLETED
+    assert run.measured()[2] < -0.009
+    run.assert_command_continuous()
+
+
 def test_reverse_extracts_releases_only_out_of_the_hole_then_runs_the_reverse_dmp():
     config = controller_config_for_task("peg")
     X0 = RigidTransform(TOOL_DOWN, [0.0, 0.0, -0.008])
@@ -227,3 +244,13 @@ def test_tick_times_cover_every_tick():
     times = controller_tick_times(controller, RigidTransform(TOOL_DOWN, [0, 0, 0.1]), np.zeros(6),
                                   ticks=50, warmup_ticks=5)
     assert times.shape == (50,) and np.all(times > 0)
+
+
+def test_without_the_early_stall_rule_a_stall_on_the_rim_ends_the_skill():
+    config = controller_config_for_task("peg")
+    X0 = RigidTransform(TOOL_DOWN, [0.003, 0.0, 0.010])
+    controller = build_controller("forward", [INSERT], LineDmp((0, 0, -0.02), 3.0), config)
+    run = Run(controller, X0, HoleWorld(clearance=0.001, depth=0.010), 30.0)
+    assert SkillMode.SPIRAL_SEARCH not in run.modes
+    assert run.end_reason() == EndReason.COMPLETED
+    assert run.measured()[2] > -0.002  # still on the rim: the task checker says fail

@@ -86,6 +86,21 @@ def test_rotation_output_is_theta_for_a_screw():
     assert value(system, context, "rotation") == pytest.approx(0.9)
 
 
+def test_measured_progress_excludes_what_the_command_did_not_reach():
+    system, _, context, fix = make(0, 0.7)
+    X_T = desired(system, context)
+    fix["X_WE_measured"].FixValue(context, X_T)
+    assert value(system, context, "theta_measured") == pytest.approx(0.7)
+    # Measured half way: the progress is what the pose made, not theta.
+    xi = Screw("screw", S, Q, SCREW.h).twist()
+    fix["X_WE_measured"].FixValue(context, X0 @ exp_se3(xi, 0.35))
+    assert value(system, context, "theta_measured") == pytest.approx(0.35)
+    system, _, context, fix = make(1, 0.015)
+    lateral = np.cross(TRANSLATION.s, [1.0, 0.0, 0.0])
+    fix["X_WE_measured"].FixValue(context, X0 @ RigidTransform(0.004 * np.asarray(TRANSLATION.s) + 0.01 * lateral))
+    assert value(system, context, "theta_measured") == pytest.approx(0.004)
+
+
 def test_rewind_turns_back_about_the_axis_without_advancing():
     theta, phi = 1.0, math.pi / 2
     system, _, context, _ = make(0, theta, rewind=phi)

@@ -7,13 +7,15 @@ from screwlfd_drake.systems.modes import AdmittanceMode, EndReason, PoseSource, 
 from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
 from tests.systems.helpers import advance_ticks, simulator_for, value
 
-FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation")
+FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_done", "rotation",
+         "theta_measured")
 
 
 class Harness:
     def __init__(self, direction="forward", n=2, align=False, regrasp=RegraspConfig(),
-                 config=SupervisorConfig(), free_space=True):
-        self.system = SkillSupervisor(direction, n, align, regrasp, config, free_space=free_space)
+                 config=SupervisorConfig(), free_space=True, early_stall_theta=None):
+        self.system = SkillSupervisor(direction, n, align, regrasp, config, free_space=free_space,
+                                      early_stall_theta=early_stall_theta)
         self.simulator, self.context = simulator_for(self.system)
         for name in FLAGS:
             self.set(name, 0.0)
@@ -199,3 +201,30 @@ def test_without_free_space_forward_starts_in_contact_and_reverse_ends_at_releas
     h.tick(2)
     assert h.mode() == SkillMode.DONE
     assert h.out("end_reason") == EndReason.COMPLETED
+
+
+def test_early_stall_of_the_first_primitive_runs_one_spiral_search():
+    h = Harness("forward", n=1, early_stall_theta=0.005)
+    h.tick(3)
+    h.pulse("contact")
+    h.tick(2)
+    h.set("theta_measured", 0.001)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.SPIRAL_SEARCH
+    h.tick(2)
+    h.pulse("spiral_status", 1.0)
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 0)
+    h.tick(2)
+    h.pulse("progress_done")  # stalls early again: searched once, so it ends
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.COMPLETED
+
+
+def test_a_stall_past_the_early_threshold_ends_normally():
+    h = Harness("forward", n=1, early_stall_theta=0.005)
+    h.tick(3)
+    h.pulse("contact")
+    h.tick(2)
+    h.set("theta_measured", 0.02)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.DONE
