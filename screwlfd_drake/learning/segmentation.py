@@ -16,8 +16,9 @@ Steps, each a function here:
    the current segment's (cosine below tau); it is a transition only if the
    next block is not consistent with the segment either;
 5. in-block refinement: the split k* minimizing the direction-consistency
-   cost (`refine_in_block`), searched over the transition block and the
-   directionless blocks right before it;
+   cost (`refine_in_block`), searched over the transition block and, if it
+   is directionless, the block right before it (the new motion's slow start
+   may lie there);
 6. global geometric refinement: adjacent segments whose directions agree in
    both parts are merged, with the hysteresis deciding when a part counts
    (`merge_similar`);
@@ -230,10 +231,10 @@ def scan_blocks(F, cfg):
         if nxt is not None and consistent(dirs[nxt], seg, cfg):
             continue  # a short fluctuation: absorbed
         after = dirs[nxt] if nxt is not None else dirs[j]
-        # The directionless blocks just before (a dwell, or the slow start of
-        # the new motion) are searched too: the new motion may begin there.
+        # A directionless block just before (the slow start of the new motion,
+        # or a dwell) is searched too: the new motion may begin there.
         i = j
-        while i > 0 and dirs[i - 1].directionless and blocks[i - 1][0] >= seg_start:
+        if i > 0 and dirs[i - 1].directionless and blocks[i - 1][0] >= seg_start:
             i -= 1
         a0 = max(blocks[i][0], seg_start + 1)
         k = refine_in_block(F, a0, b, seg, after, cfg)
