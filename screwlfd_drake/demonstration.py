@@ -15,7 +15,7 @@ Saving is atomic: a failed save leaves any existing file untouched.
 
 import os
 import tempfile
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
@@ -419,7 +419,8 @@ def truncate(demo, fraction, threshold_n=None):
     The contact phase runs from the first to the last sample whose force is
     above the contact threshold; `fraction` in (0, 1] of its samples are kept
     after the onset, everything later (including any release and retreat) is
-    dropped. Ground-truth boundaries past the cut are dropped.
+    dropped; fraction 1 is the complete demonstration, returned whole.
+    Ground-truth boundaries past the cut are dropped.
     """
     fraction = float(fraction)
     if not 0.0 < fraction <= 1.0:
@@ -428,10 +429,7 @@ def truncate(demo, fraction, threshold_n=None):
     keep = onset + max(1, int(round(fraction * (end - onset))))
     if fraction == 1.0:
         keep = demo.num_samples
-    out = slice_demo(demo, 0, keep)
-    if out.contact_onset is None and demo.contact_onset is not None and demo.contact_onset < keep:
-        out = replace(out, contact_onset=demo.contact_onset)
-    return out
+    return slice_demo(demo, 0, keep)
 
 
 @dataclass

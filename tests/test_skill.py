@@ -2,11 +2,10 @@ import numpy as np
 import pytest
 import yaml
 
-from screwlfd_drake import geometry as g
 from screwlfd_drake.demonstration import resample, validate
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
-from screwlfd_drake.learning.skill import Skill, dumps_skill, learn, load_skill, save_skill
+from screwlfd_drake.learning.skill import dumps_skill, learn, load_skill, save_skill
 from screwlfd_drake.learning.synthetic import Motion, make_demonstration, random_demonstration
 
 
