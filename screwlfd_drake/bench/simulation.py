@@ -47,8 +47,10 @@ def python_share(task_name, seed):
 
 
 def run(quick):
+    import os
     from screwlfd_drake.teacher import record_demonstration
-    rows = []
+    # Real-time factors scale with what else the 2 cores are doing.
+    rows = [("load average (1 min) when the section started", f"{os.getloadavg()[0]:.2f}")]
     for name in TASKS:
         rows.append((f"{name}: station alone, arm held still (1 ms SAP, F/T, hand)",
                      f"{station_rtf(name, 1.0 if quick else 3.0):.2f}x real time"))

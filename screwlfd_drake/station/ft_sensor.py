@@ -66,14 +66,17 @@ class FtSensor(LeafSystem):
         p_WE = X_WE.translation()
         R_WS = X_WS.rotation().matrix()
         f = R_WS @ F.translational()
-        tau = R_WS @ F.rotational() + np.cross(X_WS.translation() - p_WE, f)
+        tau = R_WS @ F.rotational() + _cross(X_WS.translation() - p_WE, f)
         bodies = self._tool + (self._objects if self._grasped.Eval(context)[0] > 0.5 else [])
-        for index, mass, p_BoBcm in bodies:
+        if bodies:
+            # Uniform gravity: the weights act as one force M g at the common
+            # centre of mass.
+            mass = sum(m for _, m, _ in bodies)
+            moment = sum(m * (poses[i] @ p_BoBcm) for i, m, p_BoBcm in bodies)
             fg = mass * self._g_W
-            p = poses[index] @ p_BoBcm
             f = f + fg
-            tau = tau + np.cross(p - p_WE, fg)
-        R_EW = X_WE.rotation().inverse().matrix()
+            tau = tau + _cross(moment / mass - p_WE, fg)
+        R_EW = X_WE.rotation().matrix().T
         return -np.concatenate([R_EW @ tau, R_EW @ f])
 
     def _update(self, context, state):
@@ -83,3 +86,9 @@ class FtSensor(LeafSystem):
             w = w + self._rng.normal(size=6) * np.repeat([c.torque_noise_std, c.force_noise_std], 3)
         old = context.get_discrete_state_vector().value()
         state.get_mutable_vector().SetFromVector(old + self._alpha * (w - old))
+
+
+def _cross(a, b):
+    # np.cross costs ~15 us per call in argument handling; this runs at 1 kHz.
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
