@@ -20,6 +20,7 @@ next one (semi-implicit Euler, exact phase decay), `pose(state)` is the
 desired RigidTransform. Nothing is stored in the object while running.
 """
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -69,6 +70,35 @@ def _orientation_error(goal_quat, quat):
     """log(g * q^-1) as a rotation vector (..., 3)."""
     return geometry.quaternion_to_rotvec(
         geometry.quaternion_multiply(goal_quat, geometry.quaternion_conjugate(quat)))
+
+
+# Scalar quaternion helpers for `step` (one quaternion at a time in a 1 kHz
+# LeafSystem: plain floats are several times faster than small numpy calls).
+
+
+def _qmul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
+
+
+def _exp_quat(wx, wy, wz):
+    t = math.sqrt(wx * wx + wy * wy + wz * wz)
+    k = 0.5 - t * t / 48 if t < 1e-4 else math.sin(t / 2) / t
+    return (math.cos(t / 2), wx * k, wy * k, wz * k)
+
+
+def _log_quat(q):
+    w, x, y, z = q
+    if w < 0:
+        w, x, y, z = -w, -x, -y, -z
+    sv = math.sqrt(x * x + y * y + z * z)
+    if sv < 1e-8:
+        k = 2.0 / max(w, 1e-300) * (1 + sv * sv / 6)
+    else:
+        k = 2 * math.atan2(sv, w) / sv
+    return (x * k, y * k, z * k)
 
 
 @dataclass
@@ -133,11 +163,16 @@ class CartesianDmp:
     def _centers_widths(self):
         return _basis(self.n_basis, self.alpha_x)
 
+    @cached_property
+    def _weights(self):
+        return np.hstack([self.weights_p, self.weights_o])
+
     def forcing(self, x):
         """(f_p, f_o) at phase x (scalar or array)."""
         c, h = self._centers_widths
-        _, phi = _features(x, c, h)
-        return phi @ self.weights_p, phi @ self.weights_o
+        psi = np.exp(-h * (np.asarray(x, float)[..., None] - c) ** 2)
+        f = (x * (psi @ self._weights).T).T / np.maximum(psi.sum(axis=-1), 1e-300)[..., None]
+        return f[..., :3], f[..., 3:]
 
     def initial_state(self, p0=None, quat0=None, v0=None, w0=None):
         """State vector at phase 1; defaults: the demonstrated start pose and velocity."""
@@ -154,21 +189,24 @@ class CartesianDmp:
         """The state dt seconds later (a new array; `state` is not changed)."""
         tau = self.duration if tau is None else float(tau)
         g = self.goal_p if goal_p is None else np.asarray(goal_p, float)
-        gq = self.goal_quat if goal_quat is None else np.asarray(goal_quat, float)
-        x = state[_X]
-        p, q, z, eta = state[_P], state[_Q], state[_Z], state[_ETA]
+        gw, gx, gy, gz = (self.goal_quat if goal_quat is None else goal_quat)
+        x = float(state[_X])
+        p, z, eta = state[_P], state[_Z], state[_ETA]
+        q = (float(state[4]), float(state[5]), float(state[6]), float(state[7]))
         fp, fo = self.forcing(x)
         az, bz = self.alpha_z, self.beta_z
         k = dt / tau
         z_new = z + k * (az * (bz * (g - p) - z) + fp)
-        eta_new = eta + k * (az * (bz * _orientation_error(gq, q) - eta) + fo)
+        e_o = np.array(_log_quat(_qmul((gw, gx, gy, gz), (q[0], -q[1], -q[2], -q[3]))))
+        eta_new = eta + k * (az * (bz * e_o - eta) + fo)
+        qn = _qmul(_exp_quat(*(k * eta_new)), q)
+        if qn[0] * q[0] + qn[1] * q[1] + qn[2] * q[2] + qn[3] * q[3] < 0:
+            qn = (-qn[0], -qn[1], -qn[2], -qn[3])
+        n = math.sqrt(qn[0] ** 2 + qn[1] ** 2 + qn[2] ** 2 + qn[3] ** 2)
         out = np.empty(STATE_SIZE)
-        out[_X] = x * np.exp(-self.alpha_x * k)
+        out[_X] = x * math.exp(-self.alpha_x * k)
         out[_P] = p + k * z_new
-        qn = geometry.quaternion_multiply(geometry.rotvec_to_quaternion(k * eta_new), q)
-        if qn @ q < 0:
-            qn = -qn
-        out[_Q] = qn / np.linalg.norm(qn)
+        out[_Q] = (qn[0] / n, qn[1] / n, qn[2] / n, qn[3] / n)
         out[_Z] = z_new
         out[_ETA] = eta_new
         return out
