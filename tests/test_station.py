@@ -104,3 +104,93 @@ def test_release_drops_the_object_and_closing_regrasps_it():
     hand.get_mutable_source_value(hand.GetMyMutableContextFromRoot(context)).SetFromVector([1.0])
     simulator.AdvanceTo(0.12)
     assert station.grasp.active(station.plant_context(context)) == []
+
+
+def test_hardware_station_over_lcm_loopback():
+    """The hardware station against a loopback driver on memq:// (no network)."""
+    from drake import (lcmt_force_torque, lcmt_panda_command, lcmt_schunk_wsg_command)
+    from pydrake.lcm import DrakeLcm
+    from pydrake.manipulation import (PandaCommandReceiver, PandaControlMode, PandaStatusSender,
+                                      SchunkWsgCommandReceiver, SchunkWsgStatusSender)
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
+    from pydrake.systems.primitives import Multiplexer
+    from drake import lcmt_panda_status, lcmt_schunk_wsg_status
+    from screwlfd_drake.station.hardware_station import (
+        HardwareStationConfig, build_hardware_station, tool_mass_properties)
+    from screwlfd_drake.station.ik import solve_ik
+    from screwlfd_drake.station.panda import (Q_HOME, X_FLANGE_SENSOR, X_link8_E,
+                                              make_control_plant)
+    from screwlfd_drake.tasks.base import X_E_down
+
+    lcm = DrakeLcm("memq://")
+    c = HardwareStationConfig()
+    b = DiagramBuilder()
+    b.AddSystem(LcmInterfaceSystem(lcm))
+    hw = b.AddSystem(build_hardware_station(lcm, c))
+    # The loopback "driver": joint status echoes the command, gripper likewise.
+    cmd_sub = b.AddSystem(LcmSubscriberSystem.Make(c.panda_command_channel, lcmt_panda_command, lcm,
+                                                   use_cpp_serializer=True))
+    receiver = b.AddSystem(PandaCommandReceiver(7, PandaControlMode.kPosition))
+    b.Connect(cmd_sub.get_output_port(), receiver.GetInputPort("lcmt_panda_command"))
+    # (what the driver holds before the first command arrives)
+    b.Connect(b.AddSystem(ConstantVectorSource(Q_HOME)).get_output_port(),
+              receiver.GetInputPort("position_measured"))
+    status = b.AddSystem(PandaStatusSender(7))
+    zeros = b.AddSystem(ConstantVectorSource(np.zeros(7)))
+    for name in ("position_commanded", "position_measured"):
+        b.Connect(receiver.get_output_port(), status.GetInputPort(name))
+    for name in ("velocity_commanded", "velocity_measured", "acceleration_commanded",
+                 "torque_commanded", "torque_measured", "torque_external"):
+        b.Connect(zeros.get_output_port(), status.GetInputPort(name))
+    b.Connect(status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
+        c.panda_status_channel, lcmt_panda_status, lcm, publish_period=1e-3,
+        use_cpp_serializer=True)).get_input_port())
+    hand_sub = b.AddSystem(LcmSubscriberSystem.Make(c.hand_command_channel, lcmt_schunk_wsg_command,
+                                                    lcm, use_cpp_serializer=True))
+    wsg = b.AddSystem(SchunkWsgCommandReceiver())
+    b.Connect(hand_sub.get_output_port(), wsg.get_input_port())
+    wsg_state = b.AddSystem(Multiplexer([1, 1]))
+    b.Connect(wsg.GetOutputPort("position"), wsg_state.get_input_port(0))
+    b.Connect(b.AddSystem(ConstantVectorSource([0.0])).get_output_port(), wsg_state.get_input_port(1))
+    wsg_status = b.AddSystem(SchunkWsgStatusSender())
+    b.Connect(wsg_state.get_output_port(), wsg_status.GetInputPort("u0"))
+    b.Connect(wsg.GetOutputPort("force_limit"), wsg_status.GetInputPort("u1"))
+    b.Connect(wsg_status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
+        c.hand_status_channel, lcmt_schunk_wsg_status, lcm, publish_period=1e-3,
+        use_cpp_serializer=True)).get_input_port())
+
+    plant, frame_E = make_control_plant()
+    X_WE = RigidTransform(X_E_down(0.3), [0.45, 0.1, 0.3])
+    q = solve_ik(plant, frame_E, X_WE, Q_HOME)
+    b.Connect(b.AddSystem(ConstantVectorSource(q)).get_output_port(),
+              hw.GetInputPort("panda.position"))
+    b.Connect(b.AddSystem(ConstantVectorSource([1.0])).get_output_port(),
+              hw.GetInputPort("hand.command"))
+    diagram = b.Build()
+
+    # The sensor's message: the tool's weight plus a push on E, as a load in S.
+    mass, p_cm = tool_mass_properties()
+    f_env_E = np.array([1.0, -2.0, 4.0])
+    g_E = X_WE.rotation().inverse() @ np.array([0, 0, -9.81])
+    X_ES = X_link8_E().inverse() @ X_FLANGE_SENSOR
+    X_SE = X_ES.inverse()
+    load_E = mass * g_E + f_env_E
+    moment_E = np.cross(p_cm, mass * g_E)                       # about E
+    f_S = X_SE.rotation() @ load_E
+    tau_S = X_SE.rotation() @ moment_E + np.cross(X_SE.translation(), f_S)
+    msg = lcmt_force_torque()
+    msg.fx, msg.fy, msg.fz = f_S
+    msg.tx, msg.ty, msg.tz = tau_S
+
+    simulator = Simulator(diagram)
+    lcm.Publish(c.ft_channel, msg.encode())
+    simulator.AdvanceTo(0.02)
+    context = hw.GetMyContextFromRoot(simulator.get_context())
+    np.testing.assert_allclose(hw.GetOutputPort("panda.state_estimated").Eval(context)[:7], q)
+    X = hw.GetOutputPort("X_WE_measured").Eval(context)
+    np.testing.assert_allclose(X.GetAsMatrix4(), X_WE.GetAsMatrix4(), atol=1e-6)
+    np.testing.assert_allclose(hw.GetOutputPort("wrench_E_measured").Eval(context),
+                               np.concatenate([np.zeros(3), f_env_E]), atol=1e-5)
+    np.testing.assert_allclose(hw.GetOutputPort("hand.state").Eval(context), [c.grasp_width, 1.0],
+                               atol=1e-9)

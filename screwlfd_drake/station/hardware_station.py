@@ -1,158 +1,121 @@
-"""The hardware station: the real Panda behind the same ports as the simulation.
+"""The hardware station: the same ports as the simulated one, over LCM.
 
-Ports (identical names to build_sim_station's diagram):
-  in  panda.position         7-vector joint position command (rad)
-  in  hand.command           1-vector: 1 close and grasp, 0 open
-  out panda.state_estimated  14-vector [q, v] measured
-  out X_WE_measured          abstract RigidTransform (forward kinematics of q)
-  out wrench_E_measured      6-vector [tx, ty, tz, fx, fy, fz], environment on
-                             tool, in E about E's origin
-  out hand.state             2-vector [finger opening m, grasp commanded 0/1]
+  in  panda.position         -> PandaCommandSender (position mode) -> PANDA_COMMAND
+  in  hand.command           -> gripper width -> SchunkWsgCommandSender -> HAND_COMMAND
+  out panda.state_estimated  <- PANDA_STATUS (position and velocity measured)
+  out X_WE_measured          <- forward kinematics of the measured joints
+  out wrench_E_measured      <- FT_SENSOR (lcmt_force_torque), tool weight removed
+  out hand.state             [opening m, grasp commanded 0/1] <- HAND_STATUS
 
-Transport is LCM, the messages drake-franka-driver speaks: the arm on
-`lcmt_panda_command` / `lcmt_panda_status` (position mode), the wrist sensor
-on `lcmt_force_torque` (in the sensor frame S, tared by its driver), and the
-hand on `lcmt_schunk_wsg_command` / `lcmt_schunk_wsg_status`, the one gripper
-message pair Drake ships (a small bridge maps it to the Franka hand). Python
-does not own the 1 kHz loop: the driver does; the diagram only publishes
-commands and reads the latest status.
+drake-franka-driver speaks lcmt_panda_command/status and owns Franka's 1 kHz
+loop; the gripper is driven with Drake's lcmt_schunk_wsg_* messages (a
+small bridge maps them to the Franka hand). Add an LcmInterfaceSystem for
+`lcm` to the outer diagram (or call lcm.HandleSubscriptions) so messages
+are received.
 """
 
 from dataclasses import dataclass, field
 
-from pydrake.lcm import DrakeLcm
-from pydrake.manipulation import PandaCommandSender, PandaControlMode, PandaStatusReceiver
-from pydrake.math import RigidTransform
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
-from pydrake.systems.primitives import Multiplexer
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.primitives import AffineSystem, Demultiplexer, Multiplexer
 
-from drake import (lcmt_force_torque, lcmt_panda_command, lcmt_panda_status,
-                   lcmt_schunk_wsg_command, lcmt_schunk_wsg_status)
-from screwlfd_drake.station.forward_kinematics import ForwardKinematics
-from screwlfd_drake.station.ft_receiver import FtReceiver
-from screwlfd_drake.station.panda import FINGER_OPEN, make_control_plant
+from screwlfd_drake.station.fk_pose import ForwardKinematicsPose
+from screwlfd_drake.station.ft_message import FtMessageToWrench
+from screwlfd_drake.station.panda import FINGER_OPEN, X_FLANGE_SENSOR, X_link8_E, make_control_plant
 
 
 @dataclass
 class HardwareStationConfig:
-    lcm_url: str = ""                  # "" = Drake's default UDP multicast
-    arm_command_channel: str = "PANDA_COMMAND"
-    arm_status_channel: str = "PANDA_STATUS"
+    panda_command_channel: str = "PANDA_COMMAND"
+    panda_status_channel: str = "PANDA_STATUS"
     ft_channel: str = "FT_SENSOR"
-    hand_command_channel: str = "PANDA_HAND_COMMAND"
-    hand_status_channel: str = "PANDA_HAND_STATUS"
-    publish_period_s: float = 0.001
-    # The tool distal of the sensor (hand + held object), for weight compensation.
-    tool_mass_kg: float = 0.88
-    tool_com_E: list = field(default_factory=lambda: [0.0, 0.0, -0.04])
-    grasp_force_N: float = 40.0
+    hand_command_channel: str = "HAND_COMMAND"
+    hand_status_channel: str = "HAND_STATUS"
+    publish_period: float = 0.001
+    grasp_width: float = 0.02          # m, the opening while holding
+    gripper_force_limit: float = 40.0  # N
+    ft_bias: list[float] = field(default_factory=lambda: [0.0] * 6)
 
 
-class _HandBridge(LeafSystem):
-    """hand.command (1 = close) <-> gripper LCM messages.
-
-    @system
-    name: HandBridge
-    input_ports:
-    - hand.command            (1-vector)
-    - lcmt_schunk_wsg_status  (abstract)
-    output_ports:
-    - lcmt_schunk_wsg_command (abstract)
-    - hand.state              (2-vector [opening m, commanded 0/1])
-    @endsystem
-    """
-
-    def __init__(self, grasp_force_N):
-        super().__init__()
-        from pydrake.common.value import AbstractValue
-        self._force = grasp_force_N
-        self._command = self.DeclareVectorInputPort("hand.command", 1)
-        self._status = self.DeclareAbstractInputPort(
-            "lcmt_schunk_wsg_status", AbstractValue.Make(lcmt_schunk_wsg_status()))
-        self.DeclareAbstractOutputPort(
-            "lcmt_schunk_wsg_command", lambda: AbstractValue.Make(lcmt_schunk_wsg_command()),
-            self._calc_command)
-        self.DeclareVectorOutputPort("hand.state", 2, self._calc_state)
-
-    def _closed(self, context):
-        return self._command.Eval(context)[0] > 0.5
-
-    def _calc_command(self, context, output):
-        msg = lcmt_schunk_wsg_command()
-        msg.utime = int(context.get_time() * 1e6)
-        msg.target_position_mm = 0.0 if self._closed(context) else 2000.0 * FINGER_OPEN
-        msg.force = self._force
-        output.set_value(msg)
-
-    def _calc_state(self, context, output):
-        opening = self._status.Eval(context).actual_position_mm / 1000.0
-        output.SetFromVector([opening, float(self._closed(context))])
+def tool_mass_properties():
+    """Mass and centre of mass (in E) of everything beyond the sensor's plate."""
+    from pydrake.multibody.plant import MultibodyPlant
+    from screwlfd_drake.station.panda import HAND_URL, make_parser
+    plant = MultibodyPlant(0.0)
+    hand, = make_parser(plant).AddModels(url=HAND_URL)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    E = plant.GetFrameByName("panda_hand_tcp")
+    bodies = [plant.get_body(i) for i in plant.GetBodyIndices(hand)
+              if plant.get_body(i).name() != "ft_sensor"]
+    mass = sum(b.get_mass(context) for b in bodies)
+    moment = sum(b.get_mass(context) * (plant.CalcRelativeTransform(context, E, b.body_frame())
+                                        @ b.CalcCenterOfMassInBodyFrame(context)) for b in bodies)
+    return mass, moment / mass
 
 
-def build_hardware_station(config=None, lcm=None, X_WBase=RigidTransform(),
-                           X_WE_tare=None, builder=None):
-    """The hardware station Diagram. Returns (diagram, lcm)."""
+def build_hardware_station(lcm, config=None):
+    """The hardware station Diagram on `lcm` (e.g. DrakeLcm() or DrakeLcm("memq://"))."""
+    from drake import (lcmt_force_torque, lcmt_panda_command, lcmt_panda_status,
+                       lcmt_schunk_wsg_command, lcmt_schunk_wsg_status)
+    from pydrake.manipulation import (PandaCommandSender, PandaControlMode, PandaStatusReceiver,
+                                      SchunkWsgCommandSender, SchunkWsgStatusReceiver)
     config = config or HardwareStationConfig()
-    if lcm is None:
-        lcm = DrakeLcm(config.lcm_url) if config.lcm_url else DrakeLcm()
-    inner = DiagramBuilder()
-    inner.AddSystem(LcmInterfaceSystem(lcm))
+    b = DiagramBuilder()
+    period = config.publish_period
 
-    status_sub = inner.AddSystem(LcmSubscriberSystem.Make(
-        config.arm_status_channel, lcmt_panda_status, lcm, use_cpp_serializer=True))
-    status = inner.AddSystem(PandaStatusReceiver(7))
-    inner.Connect(status_sub.get_output_port(), status.get_input_port())
-    state = inner.AddSystem(Multiplexer([7, 7]))
-    inner.Connect(status.GetOutputPort("position_measured"), state.get_input_port(0))
-    inner.Connect(status.GetOutputPort("velocity_measured"), state.get_input_port(1))
-    inner.ExportOutput(state.get_output_port(), "panda.state_estimated")
+    sender = b.AddSystem(PandaCommandSender(7, PandaControlMode.kPosition))
+    b.ExportInput(sender.get_input_port(), "panda.position")
+    pub = b.AddSystem(LcmPublisherSystem.Make(config.panda_command_channel, lcmt_panda_command,
+                                              lcm, publish_period=period, use_cpp_serializer=True))
+    b.Connect(sender.get_output_port(), pub.get_input_port())
 
-    sender = inner.AddSystem(PandaCommandSender(7, PandaControlMode.kPosition))
-    command_pub = inner.AddSystem(LcmPublisherSystem.Make(
-        config.arm_command_channel, lcmt_panda_command, lcm, config.publish_period_s,
-        use_cpp_serializer=True))
-    inner.Connect(sender.get_output_port(), command_pub.get_input_port())
-    inner.ExportInput(sender.GetInputPort("position"), "panda.position")
+    sub = b.AddSystem(LcmSubscriberSystem.Make(config.panda_status_channel, lcmt_panda_status, lcm,
+                                              use_cpp_serializer=True))
+    status = b.AddSystem(PandaStatusReceiver(7))
+    b.Connect(sub.get_output_port(), status.get_input_port())
+    state = b.AddSystem(Multiplexer([7, 7]))
+    b.Connect(status.GetOutputPort("position_measured"), state.get_input_port(0))
+    b.Connect(status.GetOutputPort("velocity_measured"), state.get_input_port(1))
+    b.ExportOutput(state.get_output_port(), "panda.state_estimated")
 
-    plant, frame_E = make_control_plant(X_WBase)
-    fk = inner.AddSystem(ForwardKinematics(plant, frame_E))
-    inner.Connect(status.GetOutputPort("position_measured"), fk.get_input_port())
-    inner.ExportOutput(fk.get_output_port(), "X_WE_measured")
+    plant, frame_E = make_control_plant()
+    fk = b.AddSystem(ForwardKinematicsPose(plant, frame_E))
+    b.Connect(status.GetOutputPort("position_measured"), fk.get_input_port())
+    b.ExportOutput(fk.get_output_port(), "X_WE_measured")
 
-    ft_sub = inner.AddSystem(LcmSubscriberSystem.Make(config.ft_channel, lcmt_force_torque, lcm))
-    X_SE = _X_sensor_E()
-    ft = inner.AddSystem(FtReceiver(X_SE, config.tool_mass_kg, config.tool_com_E, X_WE_tare))
-    inner.Connect(ft_sub.get_output_port(), ft.GetInputPort("lcmt_force_torque"))
-    inner.Connect(fk.get_output_port(), ft.GetInputPort("X_WE"))
-    inner.ExportOutput(ft.get_output_port(), "wrench_E_measured")
+    ft_sub = b.AddSystem(LcmSubscriberSystem.Make(config.ft_channel, lcmt_force_torque, lcm))
+    X_ES = X_link8_E().inverse() @ X_FLANGE_SENSOR
+    mass, p_cm = tool_mass_properties()
+    ft = b.AddSystem(FtMessageToWrench(X_ES, mass, p_cm, config.ft_bias))
+    b.Connect(ft_sub.get_output_port(), ft.GetInputPort("lcmt_force_torque"))
+    b.Connect(fk.get_output_port(), ft.GetInputPort("X_WE"))
+    b.ExportOutput(ft.get_output_port(), "wrench_E_measured")
 
-    hand = inner.AddSystem(_HandBridge(config.grasp_force_N))
-    hand_sub = inner.AddSystem(LcmSubscriberSystem.Make(
-        config.hand_status_channel, lcmt_schunk_wsg_status, lcm))
-    hand_pub = inner.AddSystem(LcmPublisherSystem.Make(
-        config.hand_command_channel, lcmt_schunk_wsg_command, lcm, config.publish_period_s))
-    inner.Connect(hand_sub.get_output_port(), hand.GetInputPort("lcmt_schunk_wsg_status"))
-    inner.Connect(hand.GetOutputPort("lcmt_schunk_wsg_command"), hand_pub.get_input_port())
-    inner.ExportInput(hand.GetInputPort("hand.command"), "hand.command")
-    inner.ExportOutput(hand.GetOutputPort("hand.state"), "hand.state")
-
-    diagram = inner.Build()
+    # hand.command 1 -> the grasp width, 0 -> fully open.
+    open_width = 2 * FINGER_OPEN
+    width = b.AddSystem(AffineSystem(D=[[config.grasp_width - open_width]], y0=[open_width]))
+    wsg = b.AddSystem(SchunkWsgCommandSender(config.gripper_force_limit))
+    b.Connect(width.get_output_port(), wsg.GetInputPort("position"))
+    hand_pub = b.AddSystem(LcmPublisherSystem.Make(config.hand_command_channel,
+                                                   lcmt_schunk_wsg_command, lcm, use_cpp_serializer=True,
+                                                   publish_period=period))
+    b.Connect(wsg.get_output_port(), hand_pub.get_input_port())
+    hand_sub = b.AddSystem(LcmSubscriberSystem.Make(config.hand_status_channel,
+                                                    lcmt_schunk_wsg_status, lcm,
+                                                    use_cpp_serializer=True))
+    wsg_status = b.AddSystem(SchunkWsgStatusReceiver())
+    b.Connect(hand_sub.get_output_port(), wsg_status.get_input_port())
+    split = b.AddSystem(Demultiplexer([1, 1]))
+    b.Connect(wsg_status.GetOutputPort("state"), split.get_input_port())
+    hand_state = b.AddSystem(Multiplexer([1, 1]))
+    b.Connect(split.get_output_port(0), hand_state.get_input_port(0))
+    b.ExportOutput(hand_state.get_output_port(), "hand.state")
+    # One input feeds both the width and the grasp flag of hand.state.
+    b.ExportInput(width.get_input_port(), "hand.command")
+    b.ConnectInput("hand.command", hand_state.get_input_port(1))
+    diagram = b.Build()
     diagram.set_name("hardware_station")
-    if builder is not None:
-        builder.AddSystem(diagram)
-    return diagram, lcm
-
-
-def _X_sensor_E():
-    """Pose of E in the sensor frame S, from our hand model."""
-    from screwlfd_drake.station.panda import X_FLANGE_SENSOR, X_link8_E
-    return X_FLANGE_SENSOR.inverse() @ X_link8_E()
-
-
-def ft_message(wrench_S):
-    """An lcmt_force_torque from a [tx, ty, tz, fx, fy, fz] reading in S (for drivers and tests)."""
-    msg = lcmt_force_torque()
-    msg.tx, msg.ty, msg.tz, msg.fx, msg.fy, msg.fz = (float(x) for x in wrench_S)
-    return msg
-
+    return diagram
