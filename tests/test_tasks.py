@@ -63,8 +63,11 @@ def _latch_output(depth, angle=0.7, rate=0.3):
 
 
 def test_latch_holds_the_plug_until_the_key_is_fully_in():
-    np.testing.assert_allclose(_latch_output(depth=0.010), [0.0, 0.0])
-    np.testing.assert_allclose(_latch_output(depth=FULL_DEPTH - 0.002), [0.0, 0.0])
+    np.testing.assert_allclose(_latch_output(depth=0.010, angle=0.01), [0.0, 0.0])
+    np.testing.assert_allclose(_latch_output(depth=FULL_DEPTH - 0.002, angle=-0.02), [0.0, 0.0])
+    # A plug left turned is not yanked shut: it springs back freely.
+    out = _latch_output(depth=0.010, angle=0.7)
+    assert 20.0 * (out[0] - 0.7) == pytest.approx(-0.01 * 0.7)
     # Fully in: the set point trails the plug, leaving only the weak spring.
     out = _latch_output(depth=FULL_DEPTH)
     assert out[1] == pytest.approx(0.3)

@@ -18,21 +18,25 @@ class LockLatch(LeafSystem):
     - plug_desired_state (to the plant's desired state input of the lock)
     @endsystem
 
-    Latched (key not fully in): the set point is angle 0, so the stiff PD
-    (torque capped by the actuator's effort limit) holds the plug shut.
-    Free: the set point trails the plug so that the PD leaves only a weak
-    return spring of `spring` Nm/rad. An implicit PD is used instead of an
+    Latched (key not fully in and the plug within `catch_angle` of shut):
+    the set point is angle 0, so the stiff PD (torque capped by the
+    actuator's effort limit) holds the plug shut. Free (key fully in, or the
+    plug still turned): the set point trails the plug so that the PD leaves
+    only a weak return spring of `spring` Nm/rad; a plug left turned
+    springs back until the latch catches it near 0, as pins drop only there. An implicit PD is used instead of an
     explicit latch torque because the plug's inertia is tiny and a stiff
     explicit spring on it would be unstable at 1 ms.
     """
 
-    def __init__(self, housing_body, key_body, tip_in_key, full_depth, kp, spring):
+    def __init__(self, housing_body, key_body, tip_in_key, full_depth, kp, spring,
+                 catch_angle=np.deg2rad(3)):
         super().__init__()
         self._housing = int(housing_body.index())
         self._key = int(key_body.index())
         self._tip = np.asarray(tip_in_key)
         self._full_depth = full_depth
         self._ratio = spring / kp
+        self._catch = catch_angle
         self._poses = self.DeclareAbstractInputPort(
             "body_poses", AbstractValue.Make([RigidTransform()]))
         self._plug = self.DeclareVectorInputPort("plug_state", 2)
@@ -45,7 +49,7 @@ class LockLatch(LeafSystem):
 
     def _calc(self, context, output):
         angle, rate = self._plug.Eval(context)
-        if self.key_depth(context) >= self._full_depth:
+        if self.key_depth(context) >= self._full_depth or abs(angle) > self._catch:
             output.SetFromVector([angle * (1.0 - self._ratio), rate])
         else:
             output.SetFromVector([0.0, 0.0])
