@@ -2,7 +2,8 @@
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 
@@ -39,7 +40,9 @@ class DmpSource(LeafSystem):
     `dmp` is any object with the pure API of `screwlfd_drake.learning.dmp`:
     `initial_state(p0, quat0) -> array`, `step(state, dt, goal_p=None,
     goal_quat=None, tau=None) -> array`, `pose(state) -> RigidTransform`,
-    `duration`. Its state lives in this system's discrete state.
+    `duration` (and, if it has them, `position(state)` and
+    `quaternion(state)`, used for a faster pose). Its state lives in this
+    system's discrete state.
     """
 
     def __init__(self, dmp, period_s=1e-3, approach_axis_E=None, approach_speed_m_s=0.005,
@@ -48,6 +51,7 @@ class DmpSource(LeafSystem):
         self._dmp = dmp
         self._dt = period_s
         self._duration = float(dmp.duration)
+        self._split_pose = hasattr(dmp, "position") and hasattr(dmp, "quaternion")
         if approach_axis_E is None:
             self._axis, self._approach_step, self._approach_max = np.zeros(3), 0.0, 0.0
         else:
@@ -87,8 +91,16 @@ class DmpSource(LeafSystem):
         ended = elapsed >= self._duration - 1e-9 and approach >= self._approach_max
         state.get_mutable_vector(self._done).SetAtIndex(0, float(ended))
 
+    def _pose(self, state):
+        if self._split_pose:
+            # Drake's own quaternion-to-matrix costs a tenth of a numpy one per call.
+            q = self._dmp.quaternion(state)
+            return RigidTransform(RotationMatrix(Quaternion(q / np.linalg.norm(q))),
+                                  self._dmp.position(state))
+        return self._dmp.pose(state)
+
     def _calc_pose(self, context, output):
-        X = self._dmp.pose(context.get_discrete_state(self._dmp_state).get_value())
+        X = self._pose(context.get_discrete_state(self._dmp_state).get_value())
         approach = context.get_discrete_state(self._clock).GetAtIndex(2)
         if approach > 0.0:
             X = RigidTransform(X.rotation(), X.translation() + X.rotation().matrix() @ (self._axis * approach))

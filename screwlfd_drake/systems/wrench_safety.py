@@ -52,6 +52,8 @@ class WrenchSafety(LeafSystem):
         values = (math.sqrt(fx * fx + fy * fy + fz * fz), math.sqrt(tx * tx + ty * ty), abs(tz))
         counts = context.get_discrete_state(self._counts).get_value()
         new_counts = [c + 1 if v > lim else 0 for c, v, lim in zip(counts, values, self._limits)]
+        if not any(new_counts) and not counts.any():
+            return  # the usual tick: nothing above a limit, nothing to write
         state.get_mutable_vector(self._counts).SetFromVector(new_counts)
         for reason, count in zip((LimitReason.FORCE, LimitReason.TORQUE, LimitReason.TZ), new_counts):
             if count >= self._ticks:
