@@ -173,5 +173,9 @@ def test_segment_demonstration_uses_whole_demo_indices_and_each_grasp():
     assert seg.grasp_intervals == [(truth.contact_onset, mid - 200), (mid + 200, truth.contact_end)]
     assert seg.segments[0][0] == truth.contact_onset
     assert seg.segments[-1][1] == truth.contact_end
-    # Each grasp is segmented on its own: one segment per grasp here.
-    assert [s for s in seg.segments] == [(truth.contact_onset, mid - 200), (mid + 200, truth.contact_end)]
+    # Each grasp is segmented on its own: one segment per grasp here; after
+    # the regrasp the segment starts where the hand moves again.
+    assert len(seg.segments) == 2
+    assert seg.segments[0] == (truth.contact_onset, mid - 200)
+    (a, b) = seg.segments[1]
+    assert b == truth.contact_end and mid + 200 < a and abs(a - truth.boundaries[1]) < 200

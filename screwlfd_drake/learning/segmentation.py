@@ -410,7 +410,10 @@ def segment_demonstration(demo, config=None, smoothed_poses=None):
     """Segment a demonstration's contact phase; indices over the whole demonstration.
 
     Each grasped interval of the contact phase is segmented on its own (the
-    paper segments each grasped rotation before stitching). smoothed_poses:
+    paper segments each grasped rotation before stitching); after a regrasp
+    the first segment starts where the hand moves again, and the samples
+    while the gripper is open (and the still ones just after it closes)
+    belong to no segment. smoothed_poses:
     (R, p) of the whole demonstration if already smoothed.
     """
     from screwlfd_drake.demonstration import contact_phase
@@ -427,7 +430,23 @@ def segment_demonstration(demo, config=None, smoothed_poses=None):
         smoothed_poses = smooth_pieces(R, p, demo.sample_rate_hz, cuts, config.smoothing)
     Rs, ps = smoothed_poses
     segments = []
-    for a, b in intervals:
+    for k, (a, b) in enumerate(intervals):
         segs = segment(Rs[a:b], ps[a:b], config, rate_hz=demo.sample_rate_hz, smoothed=True)
-        segments += [(a + s, a + e) for s, e in segs]
+        segs = [(a + s, a + e) for s, e in segs]
+        if k > 0:
+            # A regrasp: the hand closes, then the motion resumes. The segment
+            # starts where it moves again, not where the gripper closed.
+            m = a + motion_start(Rs[a:b], ps[a:b], config.segmentation)
+            if m < segs[0][1]:
+                segs[0] = (m, segs[0][1])
+        segments += segs
     return Segmentation(segments=segments, contact=(onset, end), grasp_intervals=intervals)
+
+
+def motion_start(R, p, cfg):
+    """First pose more than the small-motion thresholds (0.2 mm, 0.2 deg) from the first."""
+    R0t = R[0].T
+    rot = np.linalg.norm(geometry.log_so3(R0t[None] @ R), axis=1)
+    trans = np.linalg.norm(p - p[0], axis=1)
+    moved = (rot >= np.deg2rad(cfg.small_motion_rotation_deg)) | (trans >= cfg.small_motion_translation_m)
+    return int(np.argmax(moved)) if moved.any() else 0
