@@ -45,7 +45,8 @@ def battery_script(task, rng):
     h = g.cell_size[2]
     a0 = np.deg2rad(START_TILT_DEG + rng.uniform(-2.0, 2.0))
     entry_x = rng.uniform(0.006, 0.012)
-    height = rng.uniform(0.008, 0.014)
+    # The negative edge stays above the 10 mm rim until the miss is corrected.
+    height = rng.uniform(0.013, 0.018)
     miss = rng.normal(0.0, 0.0015, 2)
     plate = g.plate_rest_x + COMPRESSION_M + BEYOND_M
     mid = a0 / 2 + np.deg2rad(rng.uniform(-2.0, 2.0))
@@ -114,3 +115,22 @@ def spring_compression_during_demo(seed=0, period_s=0.01):
         t.append(context.get_time())
         compression.append(task.fixture.spring_compression(station.plant, plant_context))
     return np.array(t), np.array(compression)
+
+
+def write_bundled(seeds=range(5), directory=None):
+    """Regenerates DATA_DIR/battery_SEED.npz; refuses to write a failed demonstration."""
+    from screwlfd_drake.fixtures.demo_recorder import save_bundled
+    from screwlfd_drake.paths import DATA_DIR
+    for seed in seeds:
+        demo, report = demonstrate_battery(seed)
+        if not report.success:
+            raise RuntimeError(f"battery demonstration seed {seed} did not seat the cell")
+        path = (directory or DATA_DIR) / f"battery_{seed}.npz"
+        save_bundled(demo, path)
+        print(f"{path}: {demo.num_samples} samples, {demo.duration:.1f} s, onset at "
+              f"{report.onset_force_N:.1f} N, peak {report.peak_force_N:.1f} N, simulated at "
+              f"{report.real_time_factor:.2f}x real time", flush=True)
+
+
+if __name__ == "__main__":
+    write_bundled()

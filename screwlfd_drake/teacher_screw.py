@@ -139,17 +139,40 @@ def _rotvec(w):
     return AngleAxis(angle, w / angle if angle > 0 else np.array([0.0, 0.0, 1.0]))
 
 
-def demonstrate_screw(seed=0, threads=DEMO_THREADS, meshcat=None):
-    """One seeded screw-driving demonstration; returns (Demonstration, Recording)."""
+def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None):
+    """One seeded screw-driving demonstration; returns (Demonstration, Recording).
+
+    The block is at its nominal pose, as for the station's other teachers;
+    the seed varies the person (angles, timing, tremor).
+    """
     rng = np.random.default_rng(seed)
     task = ScrewTask(threads_remaining=threads)
-    X_WO = task.randomize(np.random.default_rng(seed + 1000))
-    task.threads_remaining = threads
+    X_WO = task.default_object_pose()
     phases = plan(rng, threads)
     script = ScrewScript(phases, task, X_WO, rng, threads)
-    rec = record(task, script, script.duration, X_WO=X_WO, meshcat=meshcat)
+    rec = record(task, script, script.duration, X_WO=X_WO, html=html)
     t = rec.demo.t
     onset = int(np.searchsorted(t, next(p.t0 for p in phases if p.kind == "press")))
     boundaries = np.array([np.searchsorted(t, p.t0) for p in phases if p.kind == "turn"])
     demo = replace(rec.demo, contact_onset=onset, boundaries=boundaries)
     return demo, rec
+
+
+def write_bundled(seeds=range(5), directory=None):
+    """Regenerates DATA_DIR/screw_SEED.npz; refuses to write a failed demonstration."""
+    from screwlfd_drake.fixtures.demo_recorder import save_bundled
+    from screwlfd_drake.paths import DATA_DIR
+    for seed in seeds:
+        demo, rec = demonstrate_screw(seed)
+        task = rec.station.task
+        if not task.forward_success(rec.station.plant, rec.plant_context):
+            raise RuntimeError(f"screw demonstration seed {seed} did not tighten the screw")
+        path = (directory or DATA_DIR) / f"screw_{seed}.npz"
+        save_bundled(demo, path)
+        print(f"{path}: {demo.num_samples} samples, {demo.duration:.1f} s, "
+              f"{len(demo.grasp_intervals())} grasps, peak {demo.force_norm().max():.1f} N, "
+              f"simulated at {rec.real_time_factor:.2f}x real time", flush=True)
+
+
+if __name__ == "__main__":
+    write_bundled()

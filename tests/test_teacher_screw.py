@@ -33,8 +33,10 @@ def test_plan_turns_the_threads_in_grasps_under_a_quarter_turn_and_back():
     assert [p.t0 for p in phases[1:]] == [p.t1 for p in phases[:-1]]
 
 
-def test_one_grasp_to_the_stop():
-    demo, rec = demonstrate_screw(seed=1, threads=0.2)
+def test_one_grasp_to_the_stop(tmp_path):
+    html = tmp_path / "screw.html"
+    demo, rec = demonstrate_screw(seed=1, threads=0.2, html=html)
+    assert html.stat().st_size > 10000 and "meshcat" in html.read_text()[:20000].lower()
     assert rec.station.task.forward_success(rec.station.plant, rec.plant_context)
     assert len(demo.grasp_intervals()) == 1 and len(demo.boundaries) == 1
     assert demo.force_norm().max() < 25.0
@@ -53,3 +55,17 @@ def test_screw_demonstration_tightens_and_stitches_to_the_pitch():
     assert turns == pytest.approx(2.0, abs=0.05)
     assert pitch == pytest.approx(task.fixture.pitch, rel=0.05)
     assert task.within_wrench_limits(np.hstack([demo.torque_E, demo.force_E]))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_bundled_screw_demonstrations_stitch_to_the_pitch(seed):
+    from screwlfd_drake.demonstration import load_demonstration
+    from screwlfd_drake.paths import DATA_DIR
+    demo = load_demonstration(DATA_DIR / f"screw_{seed}.npz")
+    intervals = demo.grasp_intervals()
+    assert len(intervals) == len(demo.boundaries) >= 8
+    assert all(a <= b < e for (a, e), b in zip(intervals, demo.boundaries))
+    turns, pitch = _stitched_turns_and_pitch(demo)
+    assert turns == pytest.approx(2.0, abs=0.05)
+    assert pitch == pytest.approx(0.00125, rel=0.05)
+    assert demo.force_norm().max() < 25.0
