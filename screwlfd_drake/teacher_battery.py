@@ -117,20 +117,14 @@ def spring_compression_during_demo(seed=0, period_s=0.01):
     return np.array(t), np.array(compression)
 
 
-def write_bundled(seeds=range(5), directory=None):
-    """Regenerates DATA_DIR/battery_SEED.npz; refuses to write a failed demonstration."""
-    from screwlfd_drake.fixtures.demo_recorder import save_bundled
-    from screwlfd_drake.paths import DATA_DIR
-    for seed in seeds:
-        demo, report = demonstrate_battery(seed)
-        if not report.success:
-            raise RuntimeError(f"battery demonstration seed {seed} did not seat the cell")
-        path = (directory or DATA_DIR) / f"battery_{seed}.npz"
-        save_bundled(demo, path)
-        print(f"{path}: {demo.num_samples} samples, {demo.duration:.1f} s, onset at "
-              f"{report.onset_force_N:.1f} N, peak {report.peak_force_N:.1f} N, simulated at "
-              f"{report.real_time_factor:.2f}x real time", flush=True)
+def bundle_run(seed):
+    """(demo, success, summary) for fixtures.demo_recorder.write_bundled."""
+    demo, report = demonstrate_battery(seed)
+    return demo, report.success, (f"onset at {report.onset_force_N:.1f} N, peak "
+                                  f"{report.peak_force_N:.1f} N, simulated at "
+                                  f"{report.real_time_factor:.2f}x real time")
 
 
 if __name__ == "__main__":
-    write_bundled()
+    from screwlfd_drake.fixtures.demo_recorder import write_bundled
+    write_bundled("battery", bundle_run)

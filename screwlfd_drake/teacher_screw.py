@@ -158,21 +158,15 @@ def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None):
     return demo, rec
 
 
-def write_bundled(seeds=range(5), directory=None):
-    """Regenerates DATA_DIR/screw_SEED.npz; refuses to write a failed demonstration."""
-    from screwlfd_drake.fixtures.demo_recorder import save_bundled
-    from screwlfd_drake.paths import DATA_DIR
-    for seed in seeds:
-        demo, rec = demonstrate_screw(seed)
-        task = rec.station.task
-        if not task.forward_success(rec.station.plant, rec.plant_context):
-            raise RuntimeError(f"screw demonstration seed {seed} did not tighten the screw")
-        path = (directory or DATA_DIR) / f"screw_{seed}.npz"
-        save_bundled(demo, path)
-        print(f"{path}: {demo.num_samples} samples, {demo.duration:.1f} s, "
-              f"{len(demo.grasp_intervals())} grasps, peak {demo.force_norm().max():.1f} N, "
-              f"simulated at {rec.real_time_factor:.2f}x real time", flush=True)
+def bundle_run(seed):
+    """(demo, success, summary) for fixtures.demo_recorder.write_bundled."""
+    demo, rec = demonstrate_screw(seed)
+    success = rec.station.task.forward_success(rec.station.plant, rec.plant_context)
+    summary = (f"{len(demo.grasp_intervals())} grasps, peak {demo.force_norm().max():.1f} N, "
+               f"simulated at {rec.real_time_factor:.2f}x real time")
+    return demo, success, summary
 
 
 if __name__ == "__main__":
-    write_bundled()
+    from screwlfd_drake.fixtures.demo_recorder import write_bundled
+    write_bundled("screw", bundle_run)
