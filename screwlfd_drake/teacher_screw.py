@@ -99,13 +99,14 @@ class ScrewScript:
         self._task, self._X_WO, self._threads = task, X_WO, threads
         self._tremor = Tremor(rng, amplitude_m=3e-5, amplitude_rad=np.deg2rad(0.03))
         self._starts = np.array([p.t0 for p in phases])
+        self._grasp0 = task.start_grasp_angle(threads)
         self.duration = phases[-1].t1
 
     def __call__(self, t):
         p = self.phases[max(0, int(np.searchsorted(self._starts, t, side="right")) - 1)]
         s = min_jerk((t - p.t0) / (p.t1 - p.t0))
         turned = p.turn0 + s * (p.turn1 - p.turn0)
-        grasp = p.grasp0 + s * (p.grasp1 - p.grasp0)
+        grasp = self._grasp0 + p.grasp0 + s * (p.grasp1 - p.grasp0)
         z = p.z0 + s * (p.z1 - p.z0)
         X_OS = self._task.X_OS(self._threads - turned / (2 * np.pi))
         X_OE = RigidTransform([0, 0, z]) @ X_OS @ X_SE(grasp)

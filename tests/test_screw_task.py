@@ -24,7 +24,7 @@ def test_randomize_draws_threads_in_the_evaluation_range():
     assert min(draws) >= 1.0 and max(draws) <= 3.0 and np.std(draws) > 0.2
 
 
-@pytest.mark.parametrize("threads", [1.0, 2.0, 2.5])
+@pytest.mark.parametrize("threads", [1.0, 1.37, 2.0, 2.5, 2.93])
 def test_station_starts_grasping_the_head(threads):
     task = ScrewTask(threads_remaining=threads)
     station = build_sim_station(task)
@@ -35,6 +35,9 @@ def test_station_starts_grasping_the_head(threads):
     (active,) = station.grasp.active(pc)
     X_EH = plant.CalcRelativeTransform(pc, station.panda.frame_E, task.fixture.screw.body_frame())
     np.testing.assert_allclose((active.X_EH.inverse() @ X_EH).GetAsMatrix4(), np.eye(4), atol=2e-5)
+    X_OE = station.X_WO.inverse() @ station.X_WE0
+    yaw = np.arctan2(X_OE.rotation().matrix()[1, 0], X_OE.rotation().matrix()[0, 0])
+    assert abs(yaw) <= np.deg2rad(GRASP_STEP_DEG / 2) + 1e-9
     assert not task.forward_success(plant, pc)
     task.fixture.set_threads_remaining(plant, pc, 0.0)
     assert task.forward_success(plant, pc) and not task.reverse_success(plant, pc)

@@ -66,8 +66,16 @@ class ScrewTask(Task):
         return RigidTransform(RotationMatrix.MakeZRotation(2 * np.pi * threads),
                               [0, 0, pitch * threads])
 
+    def start_grasp_angle(self, threads):
+        """The grasp (on the 15 degree grid) that leaves E's yaw in O within
+        7.5 degrees of zero whatever the screw's angle, so that every trial's
+        wrist starts mid-range with a quarter turn to go either way."""
+        step = np.deg2rad(GRASP_STEP_DEG)
+        return -step * np.round((2 * np.pi * threads) / step)
+
     def X_OE_start(self, reverse=False):
-        return self.X_OS(self.start_threads(reverse)) @ X_SE()
+        threads = self.start_threads(reverse)
+        return self.X_OS(threads) @ X_SE(self.start_grasp_angle(threads))
 
     def set_initial_state(self, plant, plant_context, reverse=False):
         self.fixture.set_threads_remaining(plant, plant_context, self.start_threads(reverse))
