@@ -78,16 +78,17 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
 
     primitives: in execution order, `learning.screw_fit.Primitive`s (or
     objects with the same fields); for the reverse skill the negated ones in
-    reverse order, `Skill.reverse_primitives()`. dmp: the free-space DMP (DmpSource's
-    API), or None for a skill without free-space motion (the forward skill
-    then starts in contact, the reverse one ends at release).
+    reverse order, `Skill.reverse_primitives()`.
+    dmp: the free-space DMP (DmpSource's API), or None for a skill without
+    free-space motion (the forward skill then starts in contact, the
+    reverse one ends at release).
     needs_alignment: forward only, run the re-alignment and spiral search at
     contact (and, with config.supervisor.early_stall_fraction > 0, when the
-    first primitive stalls early); insertion_direction_W is the world
-    direction the tool's z axis is then turned onto (None keeps its
-    orientation). approach_axis_E:
-    forward only, the EE axis of the guarded approach after the DMP ends
-    (None: no guarded approach).
+    first primitive stalls early).
+    insertion_direction_W: the world direction the tool's z axis is turned
+    onto before the spiral (None keeps its orientation).
+    approach_axis_E: forward only, the EE axis of the guarded approach after
+    the DMP ends (None: no guarded approach).
     """
     if direction not in ("forward", "reverse"):
         raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
