@@ -103,3 +103,57 @@ def test_wrench_limits_from_parameters():
 def test_unknown_task_is_a_user_error():
     with pytest.raises(UserError, match="unknown task"):
         make_task("dishwasher")
+
+
+def _pull_key(turn_back, pull):
+    """Reverse start (plug open, key in); optionally turn back, then pull `pull` m up."""
+    from pydrake.common.value import AbstractValue
+    from pydrake.math import RotationMatrix
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
+    from pydrake.systems.primitives import LogVectorOutput
+    from pydrake.trajectories import PiecewisePose
+    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+    from screwlfd_drake.station.sim_station import make_simulator
+
+    task = make_task("lock")
+    builder = DiagramBuilder()
+    station = build_sim_station(task, reverse=True, builder=builder)
+    stage, ik = make_pose_to_joint_stage(station.q0)
+    builder.AddSystem(stage)
+    X0 = station.X_WE0
+    R = RotationMatrix.MakeZRotation(-OPEN_ANGLE) @ X0.rotation() if turn_back else X0.rotation()
+    up = X0.translation() + [0, 0, pull]
+    times = [0.0, 1.0, 1.3, 2.3] if turn_back else [0.0, 0.01, 0.3, 1.3]
+    traj = PiecewisePose.MakeLinear(times, [X0, RigidTransform(R, X0.translation()),
+                                            RigidTransform(R, X0.translation()), RigidTransform(R, up)])
+
+    class Command(LeafSystem):
+        def __init__(self):
+            super().__init__()
+            self.DeclareAbstractOutputPort("X", lambda: AbstractValue.Make(RigidTransform()),
+                                           lambda c, o: o.set_value(traj.GetPose(c.get_time())))
+    command = builder.AddSystem(Command())
+    builder.Connect(command.get_output_port(), stage.GetInputPort("X_WE_command"))
+    builder.Connect(stage.GetOutputPort("panda.position"), station.diagram.GetInputPort("panda.position"))
+    log = LogVectorOutput(station.diagram.GetOutputPort("wrench_E_measured"), builder, 1e-3)
+    simulator = make_simulator(builder.Build(), station)
+    ik.SetPositions(ik.GetMyMutableContextFromRoot(simulator.get_mutable_context()), station.q0)
+    simulator.AdvanceTo(times[-1])
+    pc = station.plant_context(simulator.get_context())
+    force = np.linalg.norm(log.FindLog(simulator.get_context()).data()[3:], axis=0)
+    return task, station.plant, pc, force
+
+
+def test_turned_key_is_held_by_the_ward():
+    task, plant, pc, force = _pull_key(turn_back=False, pull=0.004)
+    # Commanded 4 mm out, the turned key hooks under the ward within about
+    # a millimetre and the arm's pull shows as a large reading.
+    assert task.key_depth(plant, pc) > FULL_DEPTH - 0.002
+    assert force.max() > 15.0
+
+
+@pytest.mark.slow
+def test_key_turned_back_comes_out():
+    task, plant, pc, force = _pull_key(turn_back=True, pull=0.04)
+    assert task.reverse_success(plant, pc)
+    assert force.max() < 10.0

@@ -5,7 +5,8 @@ O's z, from 0 (locked) to OPEN_ANGLE, where a joint limit stops it. The
 keyway is 2.4 x 10.4 mm for a 2 x 10 mm blade (0.4 mm clearance, under the
 paper's 0.5 mm). The key's frame K sits on E (z along the blade, towards
 its tip); the bow is held, the blade starts 10 mm beyond E. The key is fully
-in when its bow rests on the plug (depth 25 mm).
+in when its bow rests on the plug (depth 25 mm). A ward plate holds a turned
+key in: it comes out only at angle 0.
 """
 
 import numpy as np
@@ -26,10 +27,11 @@ TIP_IN_K = BOW[2] / 2 + BLADE[2]
 FULL_DEPTH = BLADE[2]
 KEYWAY_DEPTH = BLADE[2] + 0.0005
 PLUG_WALL = 0.004
+WARD_TOP, WARD_THICKNESS, WARD_WIDTH = 0.002, 0.002, 0.006   # below the plug's face
 OPEN_ANGLE = np.pi / 2
 # Plug PD: holds the plug shut up to the effort limit while latched.
 PLUG_KP, PLUG_KD, PLUG_EFFORT = 20.0, 0.05, 2.0
-RETURN_SPRING = 0.01                 # Nm/rad while free
+RETURN_SPRING = 0.08                 # Nm/rad while free: ~0.13 Nm at the open stop
 ANGLE_TOLERANCE = np.deg2rad(5)   # more than the key's free play in the keyway (~3 deg)
 
 
@@ -64,6 +66,19 @@ class LockTask(Task):
                     props, brass)
         add_box(plant, plug, "plug_floor", (sx + 2 * w, sy + 2 * w, w),
                 (0, 0, -KEYWAY_DEPTH - w / 2), props, brass)
+        # The ward: a housing-fixed plate across the keyway just below the
+        # plug's face, slotted like the keyway at angle 0. The key's blade is
+        # notched where the plate sits when the key is fully in, so the key
+        # turns freely there, but once turned its edges hook under the plate
+        # and it comes out only when turned back. (Housing and plug share a
+        # joint, so Drake does not collide them with each other.)
+        wp, zc = WARD_WIDTH, -(WARD_TOP + WARD_THICKNESS / 2)
+        grey = np.array([0.4, 0.4, 0.45, 0.6])
+        for s in (1, -1):
+            add_box(plant, housing, f"ward_x{s:+d}", (wp, sy + 2 * wp, WARD_THICKNESS),
+                    (s * (sx + wp) / 2, 0, zc), props, grey)
+            add_box(plant, housing, f"ward_y{s:+d}", (sx, wp, WARD_THICKNESS),
+                    (0, s * (sy + wp) / 2, zc), props, grey)
         key = plant.AddModelInstance("key")
         self._key = plant.AddRigidBody("key", key, SpatialInertia(
             KEY_MASS, np.zeros(3), UnitInertia.SolidBox(*BOW)))
@@ -73,10 +88,12 @@ class LockTask(Task):
         add_box(plant, self._key, "key_blade", BLADE, blade_center, props, silver, collide=False)
         # The blade collides as rows of spheres along its edges: box-box point
         # contact between a 2 mm blade and the keyway walls picks wrong normals
-        # once a corner is in, sphere-box contact does not.
+        # once a corner is in, sphere-box contact does not. No edge spheres in
+        # the notch, which lies at the ward plate when the key is fully in.
         r = BLADE[0] / 2
+        notch_end = BOW[2] / 2 + WARD_TOP + WARD_THICKNESS + 0.0005
         for side in (1, -1):
-            for k, z in enumerate(np.linspace(BOW[2] / 2 + r, TIP_IN_K - r, 4)):
+            for k, z in enumerate(np.linspace(notch_end + r, TIP_IN_K - r, 4)):
                 X = RigidTransform([0, side * (BLADE[1] / 2 - r), z])
                 plant.RegisterCollisionGeometry(self._key, X, Sphere(r), f"blade_{side:+d}_{k}", props)
         self._lock = lock
