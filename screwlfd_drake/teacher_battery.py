@@ -60,7 +60,8 @@ def battery_script(task, rng):
 
     return [
         Phase("approach", rng.uniform(1.8, 2.6),
-              lambda A: X_OE_cell(entry_x + miss[0], height, a0, miss[1]), skew=rng.uniform(0.6, 0.9)),
+              lambda A: X_OE_cell(entry_x + miss[0], height, a0, miss[1]),
+              skew=rng.uniform(0.6, 0.9)),
         Phase("correct", rng.uniform(0.3, 0.5), lambda A: X_OE_cell(entry_x, height, a0),
               skew=rng.uniform(0.8, 1.2)),
         Phase("dwell", rng.uniform(0.2, 0.5)),
