@@ -65,9 +65,17 @@ def _check(value, hint, where):
     elif hint in (bool, str):
         ok = isinstance(value, hint)
     else:
-        ok = True
+        ok = True  # typing.Any and other open types: checked by their user
     if not ok:
         raise UserError(f"{where}: expected {_NAMES.get(hint, hint)}, got {value!r}")
+
+
+def check_tree(tree, schema, where, label):
+    """UserError `label: where.field: ...` if a parsed YAML tree does not fit `schema`."""
+    try:
+        _check(tree, schema, where)
+    except UserError as e:
+        raise UserError(f"{label}: {e}") from None
 
 
 def load_yaml_config(schema, path=None, *, text=None):
@@ -92,7 +100,21 @@ def load_yaml_config(schema, path=None, *, text=None):
         _check(tree, schema, "")
     except UserError as e:
         raise UserError(f"{label}: {e}") from None
+    # Top-level fields typed Dict[str, Any] hold raw subtrees (checked later
+    # against their own schema); yaml_load_typed cannot build Any, so they
+    # are set after it ran.
+    raw = {name: tree.pop(name) for name in _raw_fields(schema) if name in tree}
     try:
-        return yaml_load_typed(schema=schema, data=text)
+        config = yaml_load_typed(schema=schema, data=yaml.safe_dump(tree))
     except (RuntimeError, ValueError) as e:
         raise UserError(f"{label}: {e}") from None
+    for name, value in raw.items():
+        setattr(config, name, value)
+    return config
+
+
+def _raw_fields(schema):
+    hints = typing.get_type_hints(schema)
+    return [f.name for f in dataclasses.fields(schema)
+            if typing.get_origin(hints[f.name]) is dict
+            and typing.get_args(hints[f.name])[1:] == (typing.Any,)]

@@ -26,7 +26,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.experiment_config import Experiment, resolve
+from screwlfd_drake.experiment_config import Experiment, controller_config, resolve
 from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.pose_logging import PoseToVector
 from screwlfd_drake.systems.modes import EndReason, SkillMode
@@ -54,13 +54,6 @@ def load_experiment_demonstration(e: Experiment):
 def learn_experiment_skill(e: Experiment):
     from screwlfd_drake.learning.skill import learn
     return learn(load_experiment_demonstration(e))
-
-
-def controller_config_for(e: Experiment):
-    from screwlfd_drake.controller_config import controller_config_for_task
-    config = controller_config_for_task(e.task)
-    config.supervisor.timeout_s = e.simulation.duration_s
-    return config
 
 
 @dataclass
@@ -91,7 +84,7 @@ def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
     station = build_sim_station(task, X_WO, reverse=e.direction == "reverse",
                                 meshcat=meshcat, builder=builder)
     controller = builder.AddSystem(build_controller_for_skill(
-        skill, e.direction, controller_config_for(e)))
+        skill, e.direction, controller_config(e)))
     stage, ik = make_pose_to_joint_stage(station.q0, e.simulation.time_step_s)
     builder.AddSystem(stage)
     s = station.diagram

@@ -11,11 +11,14 @@ Example (experiments/peg_forward.yaml):
     demonstration: {teacher_seed: 0, unfinished: 0.6}
     randomization_seed: 1
     simulation: {duration_s: 40}
+    controller:                    # optional: overrides of ControllerConfig,
+      admittance_6d:               # on top of the task's defaults
+        B_diag: [80, 80, 80, 3, 3, 3]
 """
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Optional
+from typing import Any, Dict, Optional
 
 from screwlfd_drake.config_io import load_yaml_config
 from screwlfd_drake.errors import UserError
@@ -66,6 +69,9 @@ class Experiment:
     randomization_seed: int = 0
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     outputs: Outputs = field(default_factory=Outputs)
+    # Overrides of the task's ControllerConfig (controller_config.py), as a
+    # mapping of its fields; checked against that schema when loaded.
+    controller: Dict[str, Any] = field(default_factory=dict)
     # Folder the YAML came from; relative paths resolve against it. Not a YAML field.
     base_dir: Optional[str] = None
 
@@ -106,10 +112,28 @@ def resolve(e: Experiment, relative: str) -> Path:
     return path
 
 
+def controller_config(e: Experiment, label="experiment"):
+    """The task's ControllerConfig with the experiment's `controller` overrides."""
+    import yaml
+    from pydrake.common.yaml import yaml_load_typed
+    from screwlfd_drake.config_io import check_tree
+    from screwlfd_drake.controller_config import ControllerConfig, controller_config_for_task
+
+    config = controller_config_for_task(e.task)
+    config.supervisor.timeout_s = e.simulation.duration_s
+    if not e.controller:
+        return config
+    check_tree(e.controller, ControllerConfig, "controller", label)
+    return yaml_load_typed(schema=ControllerConfig, data=yaml.safe_dump(e.controller),
+                           defaults=config)
+
+
 def load_experiment(path) -> Experiment:
     """An Experiment from a YAML file, validated; UserError naming the field if bad."""
     e = load_yaml_config(Experiment, path)
     if e.base_dir is not None:
         raise UserError(f"{path}: base_dir: not a YAML field (it is set from the file's folder)")
     e.base_dir = str(Path(path).resolve().parent)
-    return validate(e, str(path))
+    validate(e, str(path))
+    controller_config(e, str(path))  # report a bad override now, not mid-run
+    return e

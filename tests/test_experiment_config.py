@@ -32,3 +32,23 @@ def test_loads_and_resolves_relative_demo(tmp_path):
 def test_bad_experiments_name_the_field(tmp_path, text, message):
     with pytest.raises(UserError, match=message):
         load_experiment(write(tmp_path, text))
+
+
+def test_controller_overrides_layer_over_the_task_defaults(tmp_path):
+    from screwlfd_drake.experiment_config import controller_config
+    e = load_experiment(write(tmp_path, "task: lock\n"
+                                        "controller: {admittance_6d: {B_diag: [80, 80, 80, 3, 3, 3]}}"))
+    config = controller_config(e)
+    assert config.admittance_6d.B_diag == [80, 80, 80, 3, 3, 3]
+    # The lock's own limits and weights are kept where nothing overrides them.
+    assert config.limits.tz_limit_Nm == 0.6
+    assert config.load_screw.kT_par == 30.0
+
+
+@pytest.mark.parametrize("text, message", [
+    ("controller: {admitance_6d: {}}", "controller.admitance_6d: unknown field"),
+    ("controller: {admittance_6d: {B_diag: [a]}}", r"controller.admittance_6d.B_diag\[0\]: expected a number"),
+])
+def test_bad_controller_overrides_name_the_field(tmp_path, text, message):
+    with pytest.raises(UserError, match=message):
+        load_experiment(write(tmp_path, text))
