@@ -2,7 +2,10 @@
 
 A task is its fixtures, the object the hand holds, its randomization and its
 success checks measured on the plant state. The station calls, in order:
-`add_to_plant` (before Finalize), `add_systems` (after), and at start
+`add_to_plant(plant, X_WO, props)` (before Finalize; `props` are the
+station's contact properties for every collision geometry), then
+`held_bodies` and `grasp_poses` (one weld constraint per pose), then
+`add_systems(builder, plant)` (after Finalize), and at start
 `initial_X_WE` / `set_initial_state`. Frames: O is the fixture's frame
 (its entrance centre, z out of the hole), E the hand's TCP (see
 station/panda.py); the held object's pose in E is fixed by the grasp.
@@ -57,8 +60,8 @@ class Task:
                               X.translation() + [dx, dy, 0.0])
 
     # -- building -----------------------------------------------------------
-    def add_to_plant(self, plant, X_WO):
-        """Adds fixtures and the held object's free body; returns nothing."""
+    def add_to_plant(self, plant, X_WO, props):
+        """Adds fixtures (at X_WO) and the held object's body; returns nothing."""
         raise NotImplementedError
 
     def held_bodies(self, plant):
