@@ -1,7 +1,7 @@
 """Simulation speed: real-time factor of the station per task, and what limits it.
 
-Three measurements per task: the station alone holding the arm still (the
-plant with SAP, the F/T sensor, hand and pose systems), the teacher's full
+The DiffIK stage alone, then per task: the station alone holding the arm
+still (the plant with SAP, the F/T sensor, hand and pose systems), the teacher's full
 demonstration (station + DiffIK + the Python TeacherHand at 1 kHz), and,
 under cProfile, the share of the demonstration's time spent inside our
 Python LeafSystem callbacks (cProfile slows Python, so that share is an
@@ -32,6 +32,33 @@ def station_rtf(task_name, duration):
     return duration / (time.perf_counter() - start)
 
 
+def diff_ik_rtf(duration):
+    """The Cartesian-to-joint stage alone (DiffIK QP at 1 kHz), tracking a fixed pose."""
+    from pydrake.common.value import AbstractValue
+    from pydrake.math import RigidTransform
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantValueSource
+    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+    from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+
+    plant, frame_E = make_control_plant()
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, Q_HOME)
+    X = plant.CalcRelativeTransform(context, plant.world_frame(), frame_E)
+    builder = DiagramBuilder()
+    stage, ik = make_pose_to_joint_stage(Q_HOME)
+    builder.AddSystem(stage)
+    target = RigidTransform(X.rotation(), X.translation() + [0.01, 0.0, 0.0])
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(target)))
+    builder.Connect(source.get_output_port(), stage.GetInputPort("X_WE_command"))
+    simulator = Simulator(builder.Build())
+    ik.SetPositions(ik.GetMyMutableContextFromRoot(simulator.get_mutable_context()), Q_HOME)
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    return duration / (time.perf_counter() - start)
+
+
 def python_share(task_name, seed):
     """Fraction of a demonstration's wall time inside screwlfd_drake Python code."""
     from screwlfd_drake.teacher import record_demonstration
@@ -50,7 +77,9 @@ def run(quick):
     import os
     from screwlfd_drake.teacher import record_demonstration
     # Real-time factors scale with what else the 2 cores are doing.
-    rows = [("load average (1 min) when the section started", f"{os.getloadavg()[0]:.2f}")]
+    rows = [("load average (1 min) when the section started", f"{os.getloadavg()[0]:.2f}"),
+            ("DiffIK stage alone (controller side, 1 kHz)",
+             f"{diff_ik_rtf(1.0 if quick else 3.0):.1f}x real time")]
     for name in TASKS:
         rows.append((f"{name}: station alone, arm held still (1 ms SAP, F/T, hand)",
                      f"{station_rtf(name, 1.0 if quick else 3.0):.2f}x real time"))
