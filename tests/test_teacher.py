@@ -115,6 +115,8 @@ def test_bundled_demonstrations(name, seed):
     (["--unfinished", "1.5", "-o", "x.npz"], "--unfinished must be in (0, 1]"),
     (["-o", "x.txt"], "unknown demonstration format"),
     ([], "give -o FILE"),
+    (["-o", "x.npz", "--html", "missing/r.html"], "no directory missing"),
+    (["-o", "missing/x.npz"], "no directory missing"),
 ])
 def test_demo_command_rejects_bad_input(args, message, tmp_path):
     out = subprocess.run([sys.executable, "-m", "screwlfd_drake.cli", "demo", "peg", *args],

@@ -50,6 +50,10 @@ def run(args):
         jobs = [(args.seed, Path(args.output))]
     else:
         raise UserError("give -o FILE (or --bundled)")
+    # Fail before a run of many seconds, not after it.
+    for target in [p for _, p in jobs] + ([Path(args.html)] if args.html else []):
+        if not target.resolve().parent.is_dir():
+            raise UserError(f"cannot write {target}: no directory {target.parent}")
     for seed, path in jobs:
         demo, report = record_demonstration(args.task, seed, unfinished=args.unfinished,
                                             html=args.html if not args.bundled else None)
