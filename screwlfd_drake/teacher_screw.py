@@ -9,7 +9,8 @@ where a last small turn snugs it against the stop. Durations and angles
 vary per cycle (seeded) and the hand trembles.
 
 Ground truth, from the teacher's own phase switches: contact_onset is the
-sample where the press begins; boundaries are the first samples of each
+first sample of the press at which the wrist reads the contact threshold
+(2.5 N), as the person feels it; boundaries are the first samples of each
 grasped rotation segment (the paper evaluates the screw task per grasped
 rotation segment).
 """
@@ -22,8 +23,9 @@ from pydrake.math import RigidTransform, RotationMatrix
 from screwlfd_drake.fixtures.demo_recorder import record
 from screwlfd_drake.tasks.screw import DEMO_THREADS, ScrewTask, X_SE
 from screwlfd_drake.teacher.motion import Tremor, min_jerk
+from screwlfd_drake.teacher.script import CONTACT_N
 
-PRESS_M = 0.00008           # commanded below the head: a few newtons along the axis
+PRESS_M = 0.00014           # commanded below the head: about 3.5 N along the axis
 # The station's arm tracks poses stiffly, where a person's arm would yield:
 # while the screw is held only a fraction of the tremor reaches the hand.
 HELD_TREMOR = 0.15
@@ -153,7 +155,11 @@ def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None):
     script = ScrewScript(phases, task, X_WO, rng, threads)
     rec = record(task, script, script.duration, X_WO=X_WO, html=html)
     t = rec.demo.t
-    onset = int(np.searchsorted(t, next(p.t0 for p in phases if p.kind == "press")))
+    press = int(np.searchsorted(t, next(p.t0 for p in phases if p.kind == "press")))
+    felt = np.flatnonzero(rec.demo.force_norm()[press:] >= CONTACT_N)
+    if len(felt) == 0:
+        raise RuntimeError("the screw teacher never pressed hard enough to feel the contact")
+    onset = press + int(felt[0])
     boundaries = np.array([np.searchsorted(t, p.t0) for p in phases if p.kind == "turn"])
     demo = replace(rec.demo, contact_onset=onset, boundaries=boundaries)
     return demo, rec
