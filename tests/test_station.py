@@ -194,3 +194,34 @@ def test_hardware_station_over_lcm_loopback():
                                np.concatenate([np.zeros(3), f_env_E]), atol=1e-5)
     np.testing.assert_allclose(hw.GetOutputPort("hand.state").Eval(context), [c.grasp_width, 1.0],
                                atol=1e-9)
+
+
+def test_tared_sensor_message_adds_back_the_tare_pose_weight():
+    from drake import lcmt_force_torque
+    from pydrake.common.value import AbstractValue
+    from pydrake.math import RollPitchYaw, RotationMatrix
+    from screwlfd_drake.station.ft_message import FtMessageToWrench
+    mass, p_cm = 0.8, np.array([0.0, 0.01, -0.06])
+    X_ES = RigidTransform([0, 0, -0.13])
+    R_tare = RotationMatrix.MakeXRotation(np.pi)
+    system = FtMessageToWrench(X_ES, mass, p_cm, R_WE_tare=R_tare)
+    context = system.CreateDefaultContext()
+    # Tared at R_tare, then held still in another orientation, nothing touching:
+    # the driver reports the change of the tool's weight between the two.
+    R_now = RotationMatrix(RollPitchYaw(0.3, -0.4, 1.0))
+    g = np.array([0, 0, -9.81])
+
+    def weight_S(R_WE):
+        f_E = mass * (R_WE.inverse() @ g)
+        tau_E = np.cross(p_cm, f_E)
+        R_SE = X_ES.inverse().rotation().matrix()
+        f_S = R_SE @ f_E
+        return np.cross(X_ES.inverse().translation(), f_S) + R_SE @ tau_E, f_S
+    tau_now, f_now = weight_S(R_now)
+    tau_tare, f_tare = weight_S(R_tare)
+    msg = lcmt_force_torque()
+    msg.fx, msg.fy, msg.fz = f_now - f_tare
+    msg.tx, msg.ty, msg.tz = tau_now - tau_tare
+    system.GetInputPort("lcmt_force_torque").FixValue(context, AbstractValue.Make(msg))
+    system.GetInputPort("X_WE").FixValue(context, AbstractValue.Make(RigidTransform(R_now, [0.5, 0, 0.3])))
+    np.testing.assert_allclose(system.get_output_port().Eval(context), np.zeros(6), atol=1e-9)

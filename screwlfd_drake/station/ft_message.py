@@ -19,14 +19,16 @@ class FtMessageToWrench(LeafSystem):
     @endsystem
 
     The message is taken as the load the tool puts on the sensor, in the
-    sensor frame S (our model's ft_sensor frame) about S's origin, with the
-    sensor's bias removed. The tool is in equilibrium under the sensor's
-    pull (minus the load), its weight and the environment, so the
-    environment's wrench is the load minus the weight (mass `tool_mass`
-    at `p_E_Tcm`, both in E), shifted to E and expressed in E.
+    sensor frame S (our model's ft_sensor frame) about S's origin. The tool
+    is in equilibrium under the sensor's pull (minus the load), its weight
+    and the environment, so the environment's wrench is the load minus the
+    weight (mass `tool_mass` at `p_E_Tcm`, both in E), shifted to E and
+    expressed in E, minus `bias`. If the sensor's driver was tared with the
+    tool hanging free at orientation `R_WE_tare`, that pose's weight is
+    added back first (the tare removed it).
     """
 
-    def __init__(self, X_ES, tool_mass, p_E_Tcm, bias=None, gravity=9.81):
+    def __init__(self, X_ES, tool_mass, p_E_Tcm, bias=None, gravity=9.81, R_WE_tare=None):
         super().__init__()
         self._R_ES = X_ES.rotation().matrix()
         self._p_ES = X_ES.translation()
@@ -34,11 +36,18 @@ class FtMessageToWrench(LeafSystem):
         self._p_cm = np.asarray(p_E_Tcm, dtype=float)
         self._bias = np.zeros(6) if bias is None else np.asarray(bias, dtype=float)
         self._g = gravity
+        self._tare = (np.zeros(6) if R_WE_tare is None
+                      else self._weight_wrench(R_WE_tare.inverse() @ np.array([0.0, 0.0, -gravity])))
         from drake import lcmt_force_torque
         self._message = self.DeclareAbstractInputPort(
             "lcmt_force_torque", AbstractValue.Make(lcmt_force_torque()))
         self._X_WE = self.DeclareAbstractInputPort("X_WE", AbstractValue.Make(RigidTransform()))
         self.DeclareVectorOutputPort("wrench_E", 6, self._calc)
+
+    def _weight_wrench(self, g_E):
+        """The tool's weight as a wrench about E, in E."""
+        weight = self._mass * np.asarray(g_E)
+        return np.concatenate([np.cross(self._p_cm, weight), weight])
 
     def _calc(self, context, output):
         m = self._message.Eval(context)
@@ -46,6 +55,5 @@ class FtMessageToWrench(LeafSystem):
         f = R @ np.array([m.fx, m.fy, m.fz])
         tau = R @ np.array([m.tx, m.ty, m.tz]) + np.cross(self._p_ES, f)
         g_E = self._X_WE.Eval(context).rotation().inverse() @ np.array([0.0, 0.0, -self._g])
-        weight = self._mass * g_E
-        output.SetFromVector(np.concatenate([tau - np.cross(self._p_cm, weight), f - weight])
-                             - self._bias)
+        load = np.concatenate([tau, f]) + self._tare
+        output.SetFromVector(load - self._weight_wrench(g_E) - self._bias)

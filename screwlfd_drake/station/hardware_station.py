@@ -17,6 +17,7 @@ are received.
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
 from pydrake.systems.primitives import AffineSystem, Demultiplexer, Multiplexer
@@ -37,6 +38,9 @@ class HardwareStationConfig:
     grasp_width: float = 0.02          # m, the opening while holding
     gripper_force_limit: float = 40.0  # N
     ft_bias: list[float] = field(default_factory=lambda: [0.0] * 6)
+    # Roll-pitch-yaw of E in W when the sensor's driver was tared with the
+    # tool hanging free; empty if the driver sends untared loads.
+    ft_tare_rpy: list[float] = field(default_factory=list)
 
 
 def tool_mass_properties():
@@ -89,7 +93,8 @@ def build_hardware_station(lcm, config=None):
     ft_sub = b.AddSystem(LcmSubscriberSystem.Make(config.ft_channel, lcmt_force_torque, lcm))
     X_ES = X_link8_E().inverse() @ X_FLANGE_SENSOR
     mass, p_cm = tool_mass_properties()
-    ft = b.AddSystem(FtMessageToWrench(X_ES, mass, p_cm, config.ft_bias))
+    tare = (RotationMatrix(RollPitchYaw(config.ft_tare_rpy)) if config.ft_tare_rpy else None)
+    ft = b.AddSystem(FtMessageToWrench(X_ES, mass, p_cm, config.ft_bias, R_WE_tare=tare))
     b.Connect(ft_sub.get_output_port(), ft.GetInputPort("lcmt_force_torque"))
     b.Connect(fk.get_output_port(), ft.GetInputPort("X_WE"))
     b.ExportOutput(ft.get_output_port(), "wrench_E_measured")
