@@ -16,7 +16,17 @@ def _lock():
     return LockTask()
 
 
-TASKS = {"peg": _peg, "lock": _lock}
+def _battery():
+    from screwlfd_drake.tasks.battery import BatteryTask
+    return BatteryTask()
+
+
+def _screw():
+    from screwlfd_drake.tasks.screw import ScrewTask
+    return ScrewTask()
+
+
+TASKS = {"peg": _peg, "lock": _lock, "battery": _battery, "screw": _screw}
 
 
 def make_task(name):
