@@ -157,3 +157,38 @@ def test_key_turned_back_comes_out():
     task, plant, pc, force = _pull_key(turn_back=True, pull=0.04)
     assert task.reverse_success(plant, pc)
     assert force.max() < 10.0
+
+
+def test_peg_pulled_straight_out_is_reverse_success():
+    from pydrake.common.value import AbstractValue
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
+    from pydrake.systems.primitives import LogVectorOutput
+    from pydrake.trajectories import PiecewisePose
+    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+    from screwlfd_drake.station.sim_station import make_simulator
+
+    task = make_task("peg")
+    builder = DiagramBuilder()
+    station = build_sim_station(task, reverse=True, builder=builder)
+    stage, ik = make_pose_to_joint_stage(station.q0)
+    builder.AddSystem(stage)
+    X0 = station.X_WE0
+    traj = PiecewisePose.MakeLinear([0.0, 1.5], [X0, RigidTransform(X0.rotation(),
+                                                                    X0.translation() + [0, 0, 0.04])])
+
+    class Command(LeafSystem):
+        def __init__(self):
+            super().__init__()
+            self.DeclareAbstractOutputPort("X", lambda: AbstractValue.Make(RigidTransform()),
+                                           lambda c, o: o.set_value(traj.GetPose(c.get_time())))
+    command = builder.AddSystem(Command())
+    builder.Connect(command.get_output_port(), stage.GetInputPort("X_WE_command"))
+    builder.Connect(stage.GetOutputPort("panda.position"), station.diagram.GetInputPort("panda.position"))
+    log = LogVectorOutput(station.diagram.GetOutputPort("wrench_E_measured"), builder, 1e-3)
+    simulator = make_simulator(builder.Build(), station)
+    ik.SetPositions(ik.GetMyMutableContextFromRoot(simulator.get_mutable_context()), station.q0)
+    pc = station.plant_context(simulator.get_context())
+    assert not task.reverse_success(station.plant, pc)
+    simulator.AdvanceTo(1.6)
+    assert task.reverse_success(station.plant, pc)
+    assert task.within_wrench_limits(log.FindLog(simulator.get_context()).data().T)
