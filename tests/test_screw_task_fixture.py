@@ -5,8 +5,8 @@ import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 
-from screwlfd_drake.fixtures.screw import (HOLE_SIDE, SHANK_RADIUS, TIGHT_TOLERANCE_RAD,
-                                           add_screw_fixture)
+from screwlfd_drake.fixtures.screw import (HOLE_SIDE, PITCH_M, SHANK_RADIUS,
+                                           TIGHT_TOLERANCE_RAD, add_screw_fixture)
 from screwlfd_drake.fixtures.stand_scenarios import run_screw_on_stand
 
 
@@ -21,7 +21,7 @@ def built():
 def test_thread_is_an_m8_coarse_screw_joint_with_clearance(built):
     plant, fixture = built
     assert type(fixture.thread).__name__ == "ScrewJoint"
-    assert fixture.pitch == pytest.approx(0.00125)
+    assert fixture.pitch == pytest.approx(0.00125) == PITCH_M
     assert HOLE_SIDE - 2 * SHANK_RADIUS == pytest.approx(0.001)
     assert fixture.thread.position_upper_limits()[0] == 0.0
     assert fixture.thread.position_lower_limits()[0] == pytest.approx(fixture.loose_angle)

@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 
-from screwlfd_drake.fixtures.screw import ENGAGED_TURNS, HEAD_RADIUS, add_screw_fixture
+from screwlfd_drake.fixtures.screw import ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, add_screw_fixture
 from screwlfd_drake.tasks.base import Task, X_E_down
 
 E_ABOVE_S = 0.007            # E on the axis, fingertips 2 mm above the underside
@@ -62,7 +62,7 @@ class ScrewTask(Task):
 
     def X_OS(self, threads):
         """The screw frame S at `threads` remaining: turned 2 pi per thread, raised a pitch."""
-        pitch = 0.00125 if not hasattr(self, "fixture") else self.fixture.pitch
+        pitch = self.fixture.pitch if hasattr(self, "fixture") else PITCH_M
         return RigidTransform(RotationMatrix.MakeZRotation(2 * np.pi * threads),
                               [0, 0, pitch * threads])
 
