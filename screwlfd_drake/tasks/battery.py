@@ -10,7 +10,6 @@ the cell's left surface inside the bed; reverse, the cell fully extracted.
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.parsing import Parser
 
 from screwlfd_drake.fixtures.battery import GEOMETRY, X_FB_seated, add_battery_fixture
 from screwlfd_drake.tasks.base import Task
@@ -35,7 +34,7 @@ class BatteryTask(Task):
     def add_to_plant(self, plant, X_WO, props=None):
         """The bed at X_WO and the free cell; the models carry their own contact
         properties (the cell collides through spheres, see models/battery)."""
-        self.fixture = add_battery_fixture(plant, X_WO, Parser(plant))
+        self.fixture = add_battery_fixture(plant, X_WO)
 
     def held_bodies(self, plant):
         return [plant.GetBodyByName("battery")]

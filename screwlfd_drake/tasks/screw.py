@@ -15,7 +15,6 @@ tightening stop; reverse, backed out to the final thread.
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.parsing import Parser
 
 from screwlfd_drake.fixtures.screw import ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, add_screw_fixture
 from screwlfd_drake.tasks.base import Task, X_E_down
@@ -48,7 +47,7 @@ class ScrewTask(Task):
 
     def add_to_plant(self, plant, X_WO, props=None):
         self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining,
-                                         ENGAGED_TURNS, Parser(plant))
+                                         ENGAGED_TURNS)
 
     def held_bodies(self, plant):
         return [plant.GetBodyByName("screw")]
