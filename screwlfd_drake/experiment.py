@@ -68,26 +68,21 @@ class TrialDiagram:
     experiment: Experiment
 
 
-def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
-    """Station + controller + Cartesian-to-joint stage for one experiment."""
+def add_controller(builder, station_diagram, skill, e: Experiment, q0):
+    """Adds the skill's controller and the pose-to-joint stage, wired to a station
+    (simulated or hardware: the same ports), and the trial's loggers.
+
+    Returns (controller, ik, loggers); start the DiffIK integrator at q0 with
+    `ik.SetPositions(ik.GetMyMutableContextFromRoot(root_context), q0)`.
+    """
     from screwlfd_drake.controller import build_controller_for_skill
     from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
-    from screwlfd_drake.station.sim_station import build_sim_station
-    from screwlfd_drake.tasks import make_task
 
-    if e.method != "ours":
-        raise UserError(f"method: {e.method!r} is not implemented yet (only 'ours')")
-    skill = skill if skill is not None else learn_experiment_skill(e)
-    task = make_task(e.task)
-    X_WO = task.randomize(np.random.default_rng(e.randomization_seed))
-    builder = DiagramBuilder()
-    station = build_sim_station(task, X_WO, reverse=e.direction == "reverse",
-                                meshcat=meshcat, builder=builder)
     controller = builder.AddSystem(build_controller_for_skill(
         skill, e.direction, controller_config(e)))
-    stage, ik = make_pose_to_joint_stage(station.q0, e.simulation.time_step_s)
+    stage, ik = make_pose_to_joint_stage(q0, e.simulation.time_step_s)
     builder.AddSystem(stage)
-    s = station.diagram
+    s = station_diagram
     builder.Connect(s.GetOutputPort("X_WE_measured"), controller.GetInputPort("X_WE_measured"))
     builder.Connect(s.GetOutputPort("wrench_E_measured"),
                     controller.GetInputPort("wrench_E_measured"))
@@ -103,6 +98,23 @@ def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
         ports[name] = controller.GetOutputPort(name)
     loggers = {name: LogVectorOutput(port, builder, publish_period=period)
                for name, port in ports.items()}
+    return controller, ik, loggers
+
+
+def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
+    """Simulated station + controller + Cartesian-to-joint stage for one experiment."""
+    from screwlfd_drake.station.sim_station import build_sim_station
+    from screwlfd_drake.tasks import make_task
+
+    if e.method != "ours":
+        raise UserError(f"method: {e.method!r} is not implemented yet (only 'ours')")
+    skill = skill if skill is not None else learn_experiment_skill(e)
+    task = make_task(e.task)
+    X_WO = task.randomize(np.random.default_rng(e.randomization_seed))
+    builder = DiagramBuilder()
+    station = build_sim_station(task, X_WO, reverse=e.direction == "reverse",
+                                meshcat=meshcat, builder=builder)
+    controller, ik, loggers = add_controller(builder, station.diagram, skill, e, station.q0)
     diagram = builder.Build()
     diagram.set_name(f"{e.task}_{e.direction}")
     return TrialDiagram(diagram, station, controller, ik, loggers, e)
@@ -160,39 +172,51 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     return _result(td, skill, context, wall)
 
 
-def _result(td, skill, context, wall):
-    e, station = td.experiment, td.station
-    logs = {name: logger.FindLog(context) for name, logger in td.loggers.items()}
+def collect_log(loggers, context):
+    """The trial's time series (see trial_result) from its loggers."""
+    logs = {name: logger.FindLog(context) for name, logger in loggers.items()}
     t = logs["pose"].sample_times()
     n = min(log.data().shape[1] for log in logs.values())
     data = {name: log.data()[:, :n] for name, log in logs.items()}
-    log = {"t": t[:n], "p_WE": data["pose"][:3].T, "rpy_WE": data["pose"][3:].T,
-           "wrench_E": data["wrench_E"].T, "theta": data["theta"][0],
-           "mode": data["mode"][0].astype(int), "primitive_index": data["primitive_index"][0]}
-    reason = EndReason(int(td.controller.GetOutputPort("end_reason").Eval(
-        td.controller.GetMyContextFromRoot(context))[0]))
-    plant_context = station.plant_context(context)
-    task = station.task
-    wrench = log["wrench_E"]
-    if e.direction == "forward":
-        state_ok = task.forward_success(station.plant, plant_context)
-        success = state_ok and reason == EndReason.COMPLETED
-    else:
-        state_ok = task.reverse_success(station.plant, plant_context)
-        success = state_ok and reason == EndReason.COMPLETED and task.within_wrench_limits(wrench)
+    return {"t": t[:n], "p_WE": data["pose"][:3].T, "rpy_WE": data["pose"][3:].T,
+            "wrench_E": data["wrench_E"].T, "theta": data["theta"][0],
+            "mode": data["mode"][0].astype(int), "primitive_index": data["primitive_index"][0]}
+
+
+def trial_result(e, skill, log, reason, success, duration_s, wall, state_ok=True):
+    """A TrialResult from a trial's log and outcome."""
     primitives = skill.primitives if e.direction == "forward" else skill.reverse_primitives()
     reached = []
     in_primitive = log["mode"] == SkillMode.PRIMITIVE
     for k in range(len(primitives)):
         mask = in_primitive & (log["primitive_index"] == k)
         reached.append(float(np.max(np.abs(log["theta"][mask]))) if mask.any() else 0.0)
+    wrench = log["wrench_E"]
+    n = len(log["t"])
     return TrialResult(
         success=bool(success),
         reason=reason.name.lower() if state_ok or reason != EndReason.COMPLETED
         else "completed_but_task_not_done",
-        duration_s=float(context.get_time()),
+        duration_s=float(duration_s),
         peak_force_N=float(np.max(np.linalg.norm(wrench[:, 3:], axis=1))) if n else 0.0,
         peak_torque_Nm=float(np.max(np.linalg.norm(wrench[:, :3], axis=1))) if n else 0.0,
         theta_reached=reached,
         theta_demonstrated=[float(abs(p.theta_end)) for p in primitives],
         wall_time_s=wall, log=log, mode_names=[m.name for m in SkillMode])
+
+
+def _result(td, skill, context, wall):
+    e, station = td.experiment, td.station
+    log = collect_log(td.loggers, context)
+    reason = EndReason(int(td.controller.GetOutputPort("end_reason").Eval(
+        td.controller.GetMyContextFromRoot(context))[0]))
+    plant_context = station.plant_context(context)
+    task = station.task
+    if e.direction == "forward":
+        state_ok = task.forward_success(station.plant, plant_context)
+        success = state_ok and reason == EndReason.COMPLETED
+    else:
+        state_ok = task.reverse_success(station.plant, plant_context)
+        success = (state_ok and reason == EndReason.COMPLETED
+                   and task.within_wrench_limits(log["wrench_E"]))
+    return trial_result(e, skill, log, reason, success, context.get_time(), wall, state_ok)

@@ -15,7 +15,11 @@ def add_arguments(p):
     p.add_argument("--skill", help="use this learned skill file instead of learning from "
                                    "the experiment's demonstration")
     p.add_argument("--hardware", action="store_true",
-                   help="drive the real robot through the hardware station (LCM)")
+                   help="drive the real robot through the hardware station (LCM: "
+                        "drake-franka-driver, wrist sensor, hand bridge) in real time")
+    p.add_argument("--loopback", action="store_true",
+                   help="with --hardware: a dry run against a stand-in driver on an "
+                        "in-process LCM (no robot, no network)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
@@ -25,6 +29,26 @@ def _output(e, cli_value, yaml_value):
     if cli_value:
         return Path(cli_value)
     return resolve(e, yaml_value) if yaml_value else None
+
+
+def _run_on_hardware(e, skill, loopback):
+    from screwlfd_drake.hardware_trial import run_hardware_trial
+    q0 = None
+    if loopback:
+        # The stand-in robot starts where the demonstration started.
+        from screwlfd_drake.experiment import learn_experiment_skill
+        from screwlfd_drake.station.ik import solve_ik
+        from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+        skill = skill if skill is not None else learn_experiment_skill(e)
+        dmp = skill.forward_dmp if e.direction == "forward" else skill.reverse_dmp
+        if dmp is None:
+            raise UserError("--loopback needs a skill with a free-space DMP to place the robot")
+        plant, frame_E = make_control_plant()
+        q0 = solve_ik(plant, frame_E, dmp.pose(dmp.initial_state()), Q_HOME)
+    print("on hardware: success below is the controller's verdict; check the task itself",
+          flush=True)
+    return run_hardware_trial(e, skill, loopback=loopback, q0=q0,
+                              realtime_rate=0.0 if loopback else 1.0)
 
 
 def _check_writable(path):
@@ -37,10 +61,11 @@ def run(args):
     from screwlfd_drake.experiment_config import load_experiment
     from screwlfd_drake.trial_result import plot_trial
 
-    if args.hardware:
-        raise UserError("--hardware: the hardware station exists (station/hardware_station.py) "
-                        "but running a trial on it from the command line is not wired yet")
+    if args.loopback and not args.hardware:
+        raise UserError("--loopback is a dry run of --hardware; give both")
     e = load_experiment(args.experiment)
+    if args.hardware and args.html:
+        raise UserError("--html: a Meshcat replay needs the simulated plant, not --hardware")
     html = _output(e, args.html, e.outputs.html)
     plot = _output(e, args.plot, e.outputs.plot)
     log = _output(e, args.log, e.outputs.log)
@@ -50,7 +75,10 @@ def run(args):
     if args.skill:
         from screwlfd_drake.learning.skill import load_skill
         skill = load_skill(args.skill)
-    result = run_trial(e, skill, html=str(html) if html else None, progress=True)
+    if args.hardware:
+        result = _run_on_hardware(e, skill, args.loopback)
+    else:
+        result = run_trial(e, skill, html=str(html) if html else None, progress=True)
     if plot:
         plot_trial(result, plot, title=f"{e.task} {e.direction}: {result.summary()[:90]}")
     if log:

@@ -41,6 +41,9 @@ class HardwareStationConfig:
     # Roll-pitch-yaw of E in W when the sensor's driver was tared with the
     # tool hanging free; empty if the driver sends untared loads.
     ft_tare_rpy: list[float] = field(default_factory=list)
+    # How long initialization waits for the first arm status and sensor
+    # message, so that no tick ever sees the subscribers' empty defaults.
+    wait_for_first_message_s: float = 0.0
 
 
 def tool_mass_properties():
@@ -76,8 +79,10 @@ def build_hardware_station(lcm, config=None):
                                               lcm, publish_period=period, use_cpp_serializer=True))
     b.Connect(sender.get_output_port(), pub.get_input_port())
 
-    sub = b.AddSystem(LcmSubscriberSystem.Make(config.panda_status_channel, lcmt_panda_status, lcm,
-                                              use_cpp_serializer=True))
+    wait = config.wait_for_first_message_s
+    sub = b.AddSystem(LcmSubscriberSystem.Make(
+        config.panda_status_channel, lcmt_panda_status, lcm, use_cpp_serializer=True,
+        wait_for_message_on_initialization_timeout=wait))
     status = b.AddSystem(PandaStatusReceiver(7))
     b.Connect(sub.get_output_port(), status.get_input_port())
     state = b.AddSystem(Multiplexer([7, 7]))
@@ -90,7 +95,8 @@ def build_hardware_station(lcm, config=None):
     b.Connect(status.GetOutputPort("position_measured"), fk.get_input_port())
     b.ExportOutput(fk.get_output_port(), "X_WE_measured")
 
-    ft_sub = b.AddSystem(LcmSubscriberSystem.Make(config.ft_channel, lcmt_force_torque, lcm))
+    ft_sub = b.AddSystem(LcmSubscriberSystem.Make(
+        config.ft_channel, lcmt_force_torque, lcm, wait_for_message_on_initialization_timeout=wait))
     X_ES = X_link8_E().inverse() @ X_FLANGE_SENSOR
     mass, p_cm = tool_mass_properties()
     tare = (RotationMatrix(RollPitchYaw(config.ft_tare_rpy)) if config.ft_tare_rpy else None)

@@ -1,0 +1,126 @@
+"""A stand-in for drake-franka-driver and the hand bridge, for dry runs and tests.
+
+The arm goes exactly where it is commanded (its status echoes the last
+position command), the hand reports the width it was sent, and the wrist
+sensor reports the load of a tool hanging free (its weight, in the sensor
+frame, for the commanded pose), so nothing is touching it. It talks
+the same LCM messages as the real drivers, so the hardware station and
+everything above it run unchanged; use it on `DrakeLcm("memq://")`, which
+never touches the network.
+"""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.primitives import ConstantVectorSource, Multiplexer
+
+
+class FreeToolSensor(LeafSystem):
+    """The wrist sensor's message for a tool touching nothing.
+
+    @system
+    name: FreeToolSensor
+    input_ports:
+    - q                  (7-vector, the arm's joint positions)
+    output_ports:
+    - lcmt_force_torque  (abstract: the tool's weight as a load in S, about S)
+    @endsystem
+    """
+
+    def __init__(self, gravity=9.81):
+        super().__init__()
+        from drake import lcmt_force_torque
+        from screwlfd_drake.station.hardware_station import tool_mass_properties
+        from screwlfd_drake.station.panda import X_FLANGE_SENSOR, X_link8_E, make_control_plant
+        self._plant, self._frame_E = make_control_plant()
+        self._plant_context = self._plant.CreateDefaultContext()
+        self._mass, self._p_E_cm = tool_mass_properties()
+        self._X_SE = (X_link8_E().inverse() @ X_FLANGE_SENSOR).inverse()
+        self._g = gravity
+        self._q = self.DeclareVectorInputPort("q", 7)
+        self.DeclareAbstractOutputPort(
+            "lcmt_force_torque", lambda: AbstractValue.Make(lcmt_force_torque()), self._calc)
+
+    def _calc(self, context, output):
+        self._plant.SetPositions(self._plant_context, self._q.Eval(context))
+        R_WE = self._frame_E.CalcPoseInWorld(self._plant_context).rotation()
+        weight_E = self._mass * (R_WE.inverse() @ np.array([0.0, 0.0, -self._g]))
+        R_SE, p_SE = self._X_SE.rotation(), self._X_SE.translation()
+        f_S = R_SE @ weight_E
+        tau_S = R_SE @ np.cross(self._p_E_cm, weight_E) + np.cross(p_SE, f_S)
+        msg = output.get_mutable_value()
+        msg.timestamp = int(context.get_time() * 1e6)
+        msg.fx, msg.fy, msg.fz = (float(x) for x in f_S)
+        msg.tx, msg.ty, msg.tz = (float(x) for x in tau_S)
+
+
+def build_loopback_driver(lcm, config, q0, period=1e-3):
+    """Diagram publishing arm and hand status for the commands on `lcm`.
+
+    q0: what the arm reports before its first command. Returns the Diagram;
+    add it beside the hardware station (and an LcmInterfaceSystem) in one
+    builder.
+    """
+    from drake import (lcmt_force_torque, lcmt_panda_command, lcmt_panda_status,
+                       lcmt_schunk_wsg_command, lcmt_schunk_wsg_status)
+    from pydrake.manipulation import (PandaCommandReceiver, PandaControlMode, PandaStatusSender,
+                                      SchunkWsgCommandReceiver, SchunkWsgStatusSender)
+    b = DiagramBuilder()
+    commands = b.AddSystem(LcmSubscriberSystem.Make(
+        config.panda_command_channel, lcmt_panda_command, lcm, use_cpp_serializer=True))
+    receiver = b.AddSystem(PandaCommandReceiver(7, PandaControlMode.kPosition))
+    b.Connect(commands.get_output_port(), receiver.GetInputPort("lcmt_panda_command"))
+    b.Connect(b.AddSystem(ConstantVectorSource(np.asarray(q0, float))).get_output_port(),
+              receiver.GetInputPort("position_measured"))
+    status = b.AddSystem(PandaStatusSender(7))
+    zeros = b.AddSystem(ConstantVectorSource(np.zeros(7)))
+    for name in ("position_commanded", "position_measured"):
+        b.Connect(receiver.get_output_port(), status.GetInputPort(name))
+    for name in ("velocity_commanded", "velocity_measured", "acceleration_commanded",
+                 "torque_commanded", "torque_measured", "torque_external"):
+        b.Connect(zeros.get_output_port(), status.GetInputPort(name))
+    b.Connect(status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
+        config.panda_status_channel, lcmt_panda_status, lcm, publish_period=period,
+        use_cpp_serializer=True)).get_input_port())
+
+    sensor = b.AddSystem(FreeToolSensor())
+    b.Connect(receiver.get_output_port(), sensor.get_input_port())
+    b.Connect(sensor.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
+        config.ft_channel, lcmt_force_torque, lcm, publish_period=period)).get_input_port())
+
+    hand_commands = b.AddSystem(LcmSubscriberSystem.Make(
+        config.hand_command_channel, lcmt_schunk_wsg_command, lcm, use_cpp_serializer=True))
+    hand = b.AddSystem(SchunkWsgCommandReceiver())
+    b.Connect(hand_commands.get_output_port(), hand.get_input_port())
+    hand_state = b.AddSystem(Multiplexer([1, 1]))
+    b.Connect(hand.GetOutputPort("position"), hand_state.get_input_port(0))
+    b.Connect(b.AddSystem(ConstantVectorSource([0.0])).get_output_port(),
+              hand_state.get_input_port(1))
+    hand_status = b.AddSystem(SchunkWsgStatusSender())
+    b.Connect(hand_state.get_output_port(), hand_status.GetInputPort("u0"))
+    b.Connect(hand.GetOutputPort("force_limit"), hand_status.GetInputPort("u1"))
+    b.Connect(hand_status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
+        config.hand_status_channel, lcmt_schunk_wsg_status, lcm, publish_period=period,
+        use_cpp_serializer=True)).get_input_port())
+    diagram = b.Build()
+    diagram.set_name("loopback_driver")
+    return diagram
+
+
+def publish_first_messages(lcm, config, q0):
+    """What a running driver would already have sent: one arm status at q0 and
+    the free tool's sensor message (for the station's initialization wait)."""
+    from drake import lcmt_panda_status
+    status = lcmt_panda_status()
+    status.num_joints = 7
+    status.joint_position = [float(x) for x in q0]
+    for name in ("joint_position_desired", "joint_velocity", "joint_velocity_desired",
+                 "joint_acceleration_desired", "joint_torque", "joint_torque_desired",
+                 "joint_torque_external"):
+        setattr(status, name, [0.0] * 7)
+    lcm.Publish(config.panda_status_channel, status.encode())
+    sensor = FreeToolSensor()
+    context = sensor.CreateDefaultContext()
+    sensor.get_input_port().FixValue(context, np.asarray(q0, float))
+    lcm.Publish(config.ft_channel, sensor.get_output_port().Eval(context).encode())
