@@ -1,5 +1,7 @@
 """The battery demonstration: three contact phases, the spring compressed, cell seated."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -8,7 +10,15 @@ from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.teacher_battery import demonstrate_battery, spring_compression_during_demo
 
 
-def test_demonstration_seats_the_cell_with_plausible_forces_and_ground_truth(tmp_path):
+@pytest.fixture
+def meshcat_allowed(monkeypatch):
+    """A localhost Meshcat for the replay: under DRAKE_ALLOW_NETWORK=none (CI)
+    allow only `meshcat`, so that package downloads stay disabled."""
+    if os.environ.get("DRAKE_ALLOW_NETWORK") == "none":
+        monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "meshcat")
+
+
+def test_demonstration_seats_the_cell_with_plausible_forces_and_ground_truth(tmp_path, meshcat_allowed):
     html = tmp_path / "battery.html"
     demo, report = demonstrate_battery(seed=0, html=html)
     assert html.stat().st_size > 10000 and "meshcat" in html.read_text()[:20000].lower()

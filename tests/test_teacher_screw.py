@@ -1,11 +1,21 @@
 """The screw demonstration: regrasps, tightens, and stitches into the thread's pitch."""
 
+import os
+
 import numpy as np
 import pytest
 
 from screwlfd_drake import geometry
 from screwlfd_drake.demonstration import stitch_regrasps
 from screwlfd_drake.teacher_screw import SNUG_DEG, TURN_DEG, demonstrate_screw, plan
+
+
+@pytest.fixture
+def meshcat_allowed(monkeypatch):
+    """A localhost Meshcat for the replay: under DRAKE_ALLOW_NETWORK=none (CI)
+    allow only `meshcat`, so that package downloads stay disabled."""
+    if os.environ.get("DRAKE_ALLOW_NETWORK") == "none":
+        monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "meshcat")
 
 
 def _stitched_turns_and_pitch(demo):
@@ -33,7 +43,7 @@ def test_plan_turns_the_threads_in_grasps_under_a_quarter_turn_and_back():
     assert [p.t0 for p in phases[1:]] == [p.t1 for p in phases[:-1]]
 
 
-def test_one_grasp_to_the_stop(tmp_path):
+def test_one_grasp_to_the_stop(tmp_path, meshcat_allowed):
     html = tmp_path / "screw.html"
     demo, rec = demonstrate_screw(seed=1, threads=0.2, html=html)
     assert html.stat().st_size > 10000 and "meshcat" in html.read_text()[:20000].lower()
