@@ -52,8 +52,41 @@ def load_experiment_demonstration(e: Experiment):
 
 
 def learn_experiment_skill(e: Experiment):
+    """The skill the experiment's method learns from its demonstration.
+
+    ours: the learned Skill. dmp_twist_admittance: the same with each fitted
+    primitive replaced by its segment's start-to-end twist. dmp,
+    dmp_admittance: DMPs of the WHOLE demonstration (forward, and time
+    reversed) in place of the free-space ones; the primitives stay only for
+    the record.
+    """
+    import dataclasses
     from screwlfd_drake.learning.skill import learn
-    return learn(load_experiment_demonstration(e))
+    skill, trace = learn(load_experiment_demonstration(e), return_trace=True)
+    if e.method == "dmp_twist_admittance":
+        from screwlfd_drake.baselines.twist_primitives import twist_skill
+        skill = twist_skill(skill, trace)
+    elif e.method in ("dmp", "dmp_admittance"):
+        from screwlfd_drake.baselines.dmp_controller import learn_whole_dmp
+        skill = dataclasses.replace(skill, forward_dmp=learn_whole_dmp(trace, "forward"),
+                                    reverse_dmp=learn_whole_dmp(trace, "reverse"))
+    skill.provenance["method"] = e.method
+    return skill
+
+
+def build_method_controller(skill, e: Experiment):
+    """The controller Diagram of the experiment's method and direction."""
+    config = controller_config(e)
+    if e.method in ("dmp", "dmp_admittance"):
+        from screwlfd_drake.baselines.dmp_controller import build_dmp_controller
+        if skill.provenance.get("method") != e.method:
+            raise UserError(f"method {e.method}: needs a skill learned for it "
+                            "(learn_experiment_skill), not one learned for "
+                            f"{skill.provenance.get('method', 'ours')}")
+        dmp = skill.forward_dmp if e.direction == "forward" else skill.reverse_dmp
+        return build_dmp_controller(dmp, e.method == "dmp_admittance", config)
+    from screwlfd_drake.controller import build_controller_for_skill
+    return build_controller_for_skill(skill, e.direction, config)
 
 
 @dataclass
@@ -75,11 +108,9 @@ def add_controller(builder, station_diagram, skill, e: Experiment, q0):
     Returns (controller, ik, loggers); start the DiffIK integrator at q0 with
     `ik.SetPositions(ik.GetMyMutableContextFromRoot(root_context), q0)`.
     """
-    from screwlfd_drake.controller import build_controller_for_skill
     from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
 
-    controller = builder.AddSystem(build_controller_for_skill(
-        skill, e.direction, controller_config(e)))
+    controller = builder.AddSystem(build_method_controller(skill, e))
     stage, ik = make_pose_to_joint_stage(q0, e.simulation.time_step_s)
     builder.AddSystem(stage)
     s = station_diagram
@@ -106,8 +137,6 @@ def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
     from screwlfd_drake.station.sim_station import build_sim_station
     from screwlfd_drake.tasks import make_task
 
-    if e.method != "ours":
-        raise UserError(f"method: {e.method!r} is not implemented yet (only 'ours')")
     skill = skill if skill is not None else learn_experiment_skill(e)
     task = make_task(e.task)
     X_WO = task.randomize(np.random.default_rng(e.randomization_seed))
