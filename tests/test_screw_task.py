@@ -41,3 +41,14 @@ def test_station_starts_grasping_the_head(threads):
     assert not task.forward_success(plant, pc)
     task.fixture.set_threads_remaining(plant, pc, 0.0)
     assert task.forward_success(plant, pc) and not task.reverse_success(plant, pc)
+
+
+def test_reverse_trial_starts_tight_in_the_hand():
+    task = ScrewTask(threads_remaining=2.0)
+    station = build_sim_station(task, reverse=True)
+    context = station.diagram.CreateDefaultContext()
+    set_start_state(station, context)
+    plant, pc = station.plant, station.plant_context(context)
+    assert task.fixture.threads_remaining(plant, pc) == pytest.approx(0.0)
+    assert len(station.grasp.active(pc)) == 1
+    assert task.forward_success(plant, pc) and not task.reverse_success(plant, pc)
