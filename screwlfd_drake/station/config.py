@@ -48,6 +48,16 @@ class StationConfig:
         default_factory=lambda: [3000.0] * 4 + [800.0] * 3)
     joint_damping: list[float] = field(
         default_factory=lambda: [120.0] * 4 + [10.0] * 3)
+    # Desired joint velocity = the command's rate instead of zero (Franka
+    # tracks with velocity feed-forward). It cuts the tracking lag of the
+    # big joints from ~40 ms to 2-6 ms (tests/test_station_tracking.py),
+    # but then the paper's 6D admittance (M = 0.2 kg, B = 40 Ns/m) is
+    # unstable against this station: peg reverse trips the wrench limit
+    # after 0.24 s in an 88 Hz oscillation, the hand's 0.8 kg inertia read
+    # by the wrist sensor closing a loop of gain m_tool / M = 4 (M = 1 kg
+    # runs clean). Off until the contact loop is fixed (see the report of
+    # issue 5), so the default stays the lagging but stable arm.
+    joint_velocity_feedforward: bool = False
     finger_stiffness: float = 500.0
     finger_damping: float = 20.0
     ft_sensor: FtSensorConfig = field(default_factory=FtSensorConfig)

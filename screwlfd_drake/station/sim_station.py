@@ -22,7 +22,7 @@ from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.controllers import InverseDynamics
-from pydrake.systems.primitives import MatrixGain
+from pydrake.systems.primitives import DiscreteDerivative, MatrixGain, Multiplexer
 
 from screwlfd_drake.station.config import StationConfig
 from screwlfd_drake.station.ee_pose import EndEffectorPose
@@ -110,9 +110,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     _filter_collisions(plant, scene_graph, panda, held)
 
     task.add_systems(inner, plant)
-    to_desired = inner.AddSystem(MatrixGain(np.vstack([np.eye(7), np.zeros((7, 7))])))
-    inner.Connect(to_desired.get_output_port(), plant.get_desired_state_input_port(panda.arm))
-    inner.ExportInput(to_desired.get_input_port(), "panda.position")
+    _add_joint_command(inner, plant, panda, config)
     _add_load_compensation(inner, plant, panda)
     hand = inner.AddSystem(HandDriver(task.grasp_width))
     inner.Connect(plant.get_state_output_port(panda.hand), hand.GetInputPort("finger_state"))
@@ -151,6 +149,31 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     if builder is not None:
         builder.AddSystem(diagram)
     return station
+
+
+def _add_joint_command(builder, plant, panda, config):
+    """panda.position -> the arm's desired state [q_cmd, v_desired].
+
+    v_desired is zero by default: the PD's damping then brakes every motion,
+    a tracking lag of about kd / kp (~40 ms on the big joints). With
+    `joint_velocity_feedforward` it is the command's backward difference
+    over one step (the DiffIK changes the command once per step), as
+    Franka's joint controller tracks with velocity feed-forward; see
+    StationConfig for why that is not the default yet.
+    """
+    if not config.joint_velocity_feedforward:
+        to_desired = builder.AddSystem(MatrixGain(np.vstack([np.eye(7), np.zeros((7, 7))])))
+        builder.Connect(to_desired.get_output_port(), plant.get_desired_state_input_port(panda.arm))
+        builder.ExportInput(to_desired.get_input_port(), "panda.position")
+        return
+    velocity = builder.AddSystem(DiscreteDerivative(7, config.time_step,
+                                                    suppress_initial_transient=True))
+    velocity.set_name("joint_command_velocity")
+    desired = builder.AddSystem(Multiplexer([7, 7]))
+    builder.Connect(velocity.get_output_port(), desired.get_input_port(1))
+    builder.Connect(desired.get_output_port(), plant.get_desired_state_input_port(panda.arm))
+    index = builder.ExportInput(desired.get_input_port(0), "panda.position")
+    builder.ConnectInput(index, velocity.get_input_port())
 
 
 def _add_load_compensation(builder, plant, panda):
