@@ -13,13 +13,17 @@ from screwlfd_drake.errors import UserError
 # method -> "module:function(demo) -> Segmentation"; baselines register here.
 METHODS = {
     "ours": "screwlfd_drake.learning.segmentation:segment_demonstration",
+    "hgs": "screwlfd_drake.baselines.segmentation_hgs:segment_demonstration",
+    "kts": "screwlfd_drake.baselines.segmentation_kts:segment_demonstration",
+    "awe": "screwlfd_drake.baselines.segmentation_awe:segment_demonstration",
 }
 
 
 def add_arguments(p):
     p.add_argument("demo", metavar="DEMO", help="demonstration file (.npz or .csv)")
     p.add_argument("--method", default="ours", choices=sorted(METHODS),
-                   help="segmentation method (default: ours, the twist-direction method)")
+                   help="segmentation method (default: ours, the twist-direction method; "
+                        "hgs, kts, awe: the paper's baselines)")
     p.add_argument("-o", "--output", required=True, metavar="JSON",
                    help="where to write the segments")
     p.add_argument("--plot", metavar="PNG", help="also draw the segmentation figure")

@@ -370,6 +370,23 @@ def segment(R, p, config=None, rate_hz=1000.0, smoothed=False):
     return steps_to_pose_segments(steps, n)
 
 
+def cleanup_pose_segments(R, p, segments, config=None, rate_hz=1000.0):
+    """Dwell cleanup (step 7 alone) of pose segments found by any method.
+
+    For the baselines, which the paper applies "with dwell clean-up" too:
+    (R, p) are the smoothed poses the segments partition, `segments` pose
+    ranges (start, end) over 0..N. Returns pose ranges over 0..N.
+    """
+    seg_cfg, _ = _configs(config)
+    n = len(p)
+    starts = sorted({int(a) for a, _ in segments if 0 < int(a) < n - 1} | {0})
+    if n < 2:
+        return [(0, n)]
+    steps = [(a, b) for a, b in zip(starts, starts[1:] + [n - 1])]
+    F = direction_features(geometry.relative_twists(R, p), seg_cfg, rate_hz)
+    return steps_to_pose_segments(cleanup_dwells(F, steps, seg_cfg), n)
+
+
 def steps_to_pose_segments(steps, n):
     """Step ranges over N-1 steps -> pose ranges partitioning 0..N."""
     starts = [a for a, _ in steps]
@@ -406,7 +423,7 @@ def contact_grasp_intervals(demo, onset, end):
     return out or [(onset, end)]
 
 
-def segment_demonstration(demo, config=None, smoothed_poses=None):
+def segment_demonstration(demo, config=None, smoothed_poses=None, segmenter=None):
     """Segment a demonstration's contact phase; indices over the whole demonstration.
 
     Each grasped interval of the contact phase is segmented on its own (the
@@ -414,7 +431,9 @@ def segment_demonstration(demo, config=None, smoothed_poses=None):
     the first segment starts where the hand moves again, and the samples
     while the gripper is open (and the still ones just after it closes)
     belong to no segment. smoothed_poses:
-    (R, p) of the whole demonstration if already smoothed.
+    (R, p) of the whole demonstration if already smoothed. segmenter: a
+    function like `segment` (R, p, config, rate_hz=, smoothed=True) -> pose
+    ranges, applied to each grasped interval instead of ours (the baselines).
     """
     from screwlfd_drake.demonstration import contact_phase
     from screwlfd_drake.learning.smoothing import smooth_pieces
@@ -431,7 +450,8 @@ def segment_demonstration(demo, config=None, smoothed_poses=None):
     Rs, ps = smoothed_poses
     segments = []
     for k, (a, b) in enumerate(intervals):
-        segs = segment(Rs[a:b], ps[a:b], config, rate_hz=demo.sample_rate_hz, smoothed=True)
+        segs = (segmenter or segment)(Rs[a:b], ps[a:b], config, rate_hz=demo.sample_rate_hz,
+                                      smoothed=True)
         segs = [(a + s, a + e) for s, e in segs]
         if k > 0:
             # A regrasp: the hand closes, then the motion resumes. The segment

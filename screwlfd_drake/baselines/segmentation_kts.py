@@ -1,0 +1,98 @@
+"""KTS: Kernel Temporal Segmentation (Potapov et al. 2014).
+
+From the published description: given one descriptor x_t per frame and a
+kernel K(x_s, x_t), choose the number m of change points and their places
+minimizing
+
+    L_{m,n} + C g(m, n),   g(m, n) = m (log(n / m) + 1),
+
+where L_{m,n} is the sum over segments of the within-segment kernel variance
+v(a, b) = sum_t K_tt - (1 / (b - a)) sum_{s,t} K_st (s, t in a..b-1), and C
+the one penalty parameter. L_{m,n} is minimized for every m up to m_max by
+dynamic programming; the penalty then picks m.
+
+Ours, where the paper leaves it to the user: the descriptor of a 50 Hz frame
+is the mean, over the frame's 20 steps, of the same direction-only twist
+features (d_w, d_v) our method uses (unit rotation axis, unit translation
+direction, zero where negligible), so the comparison isolates the change-point
+principle; the kernel is linear (as KTS uses for its descriptors), which
+makes v(a, b) an O(1) prefix-sum query. Followed by our dwell cleanup
+(`segmentation_pipeline`).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from screwlfd_drake import geometry
+from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segmenter, run_on_frames
+
+
+@dataclass
+class KtsConfig:
+    # Chosen once on the synthetic generator (seeds 0..29), never on the
+    # evaluation demos: see segmentation_eval.choose_hyperparameters.
+    penalty: float = 1.0            # C
+    max_change_points: int = 30     # m_max per grasped interval
+
+
+def within_segment_variance(X):
+    """V[a, b] = v(a, b) for a linear kernel, frames a..b-1 (inf where b <= a)."""
+    n = len(X)
+    c = np.zeros((n + 1, X.shape[1]))
+    np.cumsum(X, axis=0, out=c[1:])
+    sq = np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", X, X))])
+    length = np.arange(n + 1)[None, :] - np.arange(n + 1)[:, None]
+    diff = c[None, :, :] - c[:, None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        V = (sq[None, :] - sq[:, None]) - np.einsum("abk,abk->ab", diff, diff) / length
+    return np.where(length > 0, np.maximum(V, 0.0), np.inf)
+
+
+def change_points(X, penalty, max_change_points):
+    """Frame indices where segments start (0 included): KTS on descriptors X (n, d)."""
+    n = len(X)
+    V = within_segment_variance(X)
+    m_max = min(max_change_points, n - 1)
+    D = V[0].copy()              # D[b]: best cost of frames 0..b-1 in k+1 segments
+    back = []
+    best_cost, best_m = D[n], 0
+    for m in range(1, m_max + 1):
+        total = D[:, None] + V    # total[a, b]: last segment a..b-1
+        arg = np.argmin(total, axis=0)
+        D = total[arg, np.arange(n + 1)]
+        back.append(arg)
+        cost = D[n] + penalty * m * (np.log(n / m) + 1.0)
+        if cost < best_cost:
+            best_cost, best_m = cost, m
+    starts, b = [], n
+    for m in range(best_m, 0, -1):
+        b = int(back[m - 1][b])
+        starts.append(b)
+    return [0] + starts[::-1]
+
+
+def frame_descriptors(R, p, idx, rate_hz, config=None):
+    """(frames - 1, 6): mean direction features of the steps between frame poses idx."""
+    from screwlfd_drake.learning.segmentation import SegmentationConfig, direction_features
+
+    seg_cfg = config if isinstance(config, SegmentationConfig) else (
+        config.segmentation if config is not None else None)
+    F = direction_features(geometry.relative_twists(R, p), seg_cfg, rate_hz)
+    c = np.concatenate([np.zeros((1, 6)), np.cumsum(np.concatenate([F.dw, F.dv], axis=1), axis=0)])
+    return (c[idx[1:]] - c[idx[:-1]]) / np.diff(idx)[:, None]
+
+
+def segment(R, p, config=None, rate_hz=1000.0, smoothed=False, params=None):
+    """KTS segments of a pose sequence: pose ranges (start, end) partitioning 0..N."""
+    params = params or KtsConfig()
+
+    def frames(Rs, ps, idx, hz):
+        X = frame_descriptors(Rs, ps, idx, hz, config)
+        return change_points(X, params.penalty, params.max_change_points)
+
+    return run_on_frames(frames, R, p, config, rate_hz, smoothed)
+
+
+segment_demonstration = demonstration_segmenter(segment)
+segment_demonstration.__doc__ = "KTS segmentation of a demonstration's contact phase (a Segmentation)."
