@@ -117,3 +117,12 @@ def test_dmp_baseline_controller_follows_its_dmp_in_free_air():
     assert controller.GetOutputPort("end_reason").Eval(cc)[0] == EndReason.COMPLETED
     X = controller.GetOutputPort("X_WE_command").Eval(cc)
     np.testing.assert_allclose(X.translation(), p[-1], atol=1e-3)
+
+
+def test_twist_primitive_with_a_sliver_of_rotation_is_a_translation():
+    """A 25 mm insertion with 0.2 deg of hand wobble is a translation, not a
+    screw of enormous pitch turned by 0.2 deg."""
+    R1 = RollPitchYaw(0.0, np.deg2rad(0.2), 0.0).ToRotationMatrix().matrix()
+    prim = twist_primitive(np.eye(3), np.zeros(3), R1, np.array([0, 0.001, 0.025]), 3.0)
+    assert prim.kind == "translation"
+    assert abs(prim.theta_end - np.hypot(0.001, 0.025)) < 1e-12

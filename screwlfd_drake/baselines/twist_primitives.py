@@ -17,18 +17,28 @@ from screwlfd_drake import geometry
 from screwlfd_drake.learning.screw_fit import Primitive
 
 
-def twist_primitive(R0, p0, R1, p1, duration_s):
-    """The Primitive of the constant twist taking pose 0 to pose 1 (body frame of 0)."""
+def twist_primitive(R0, p0, R1, p1, duration_s, min_rotation_rad=np.deg2rad(5.0)):
+    """The Primitive of the constant twist taking pose 0 to pose 1 (body frame of 0).
+
+    Below `min_rotation_rad` of end-to-end rotation the segment is a pure
+    translation, by the same rule (and default) as the screw fit's.
+    """
     dR = R0.T @ R1
     dp = R0.T @ (p1 - p0)
     xi = geometry.log_se3_matrix(dR, dp)
+    if np.linalg.norm(xi[:3]) < min_rotation_rad:
+        distance = float(np.linalg.norm(dp))
+        return Primitive("translation", dp / distance, np.zeros(3), float("inf"), distance,
+                         float(duration_s))
     screw, magnitude = geometry.twist_to_screw(xi)
     return Primitive(screw.kind, screw.s, screw.q, float(screw.h), float(magnitude),
                      float(duration_s))
 
 
-def twist_skill(skill, trace):
+def twist_skill(skill, trace, config=None):
     """The skill with each fitted primitive replaced by its segment's end-point twist."""
+    from screwlfd_drake.learning.config import LearningConfig
+    min_rotation = np.deg2rad((config or LearningConfig()).screw_fit.pure_translation_rotation_deg)
     stitched = trace.stitched
     if stitched is not None:
         R, p = stitched.demo.poses()
@@ -41,5 +51,6 @@ def twist_skill(skill, trace):
     for segment, fitted in zip(skill.provenance["segments"], skill.primitives):
         a, b = segment["samples"]
         i, j = local(a), min(local(b - 1) + 1, len(t) - 1)
-        primitives.append(twist_primitive(R[i], p[i], R[j], p[j], fitted.duration_s))
+        primitives.append(twist_primitive(R[i], p[i], R[j], p[j], fitted.duration_s,
+                                          min_rotation))
     return dataclasses.replace(skill, primitives=primitives)

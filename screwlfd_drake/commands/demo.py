@@ -11,8 +11,40 @@ from screwlfd_drake.errors import UserError
 BUNDLED_SEEDS = range(5)
 
 
+def _station_teacher(task):
+    def demonstrate(seed, html):
+        from screwlfd_drake.teacher import record_demonstration
+        demo, report = record_demonstration(task, seed, html=html)
+        return demo, report.success, (
+            f"contact onset at sample {demo.contact_onset} ({report.onset_force_N:.1f} N), "
+            f"peak {report.peak_force_N:.1f} N, simulated at {report.real_time_factor:.2f}x "
+            "real time")
+    return demonstrate
+
+
+def _battery(seed, html):
+    from screwlfd_drake.teacher_battery import demonstrate_battery
+    demo, report = demonstrate_battery(seed, html=html)
+    return demo, report.success, (f"peak {report.peak_force_N:.1f} N, simulated at "
+                                  f"{report.real_time_factor:.2f}x real time")
+
+
+def _screw(seed, html):
+    from screwlfd_drake.teacher_screw import demonstrate_screw
+    demo, rec = demonstrate_screw(seed, html=html)
+    success = rec.station.task.forward_success(rec.station.plant, rec.plant_context)
+    return demo, success, (f"{len(demo.grasp_intervals())} grasps, peak "
+                           f"{demo.force_norm().max():.1f} N, simulated at "
+                           f"{rec.real_time_factor:.2f}x real time")
+
+
+# task -> demonstrate(seed, html) -> (Demonstration, success, summary line)
+TEACHERS = {"peg": _station_teacher("peg"), "lock": _station_teacher("lock"),
+            "battery": _battery, "screw": _screw}
+
+
 def add_arguments(p):
-    p.add_argument("task", choices=["peg", "lock"], help="the task to demonstrate")
+    p.add_argument("task", choices=sorted(TEACHERS), help="the task to demonstrate")
     p.add_argument("--unfinished", type=float, metavar="FRACTION",
                    help="keep only this fraction (0, 1] of the contact phase")
     p.add_argument("--seed", type=int, default=0, help="varies the teacher's motion (default 0)")
@@ -22,26 +54,15 @@ def add_arguments(p):
                    help="regenerate the bundled demonstrations of TASK (seeds 0-4)")
 
 
-def _save_compact(demo, path):
-    """The bundled files: the .npz format with float32 samples (a quarter of
-    the size after compression; 1 ms and 0.1 um resolution are kept)."""
-    import numpy as np
-    from screwlfd_drake.demonstration import atomic_write
-
-    data = {k: np.asarray(getattr(demo, k), np.float32)
-            for k in ("t", "p_WE", "quat_WE", "force_E", "torque_E")}
-    data["boundaries"] = np.asarray(demo.boundaries, np.int64)
-    data["contact_onset"] = np.int64(demo.contact_onset)
-    atomic_write(path, lambda f: np.savez_compressed(f, **data), binary=True)
-
-
 def run(args):
     from screwlfd_drake.demonstration import save_demonstration
     from screwlfd_drake.paths import DATA_DIR
-    from screwlfd_drake.teacher import record_demonstration
 
     if args.unfinished is not None and not 0.0 < args.unfinished <= 1.0:
         raise UserError(f"--unfinished must be in (0, 1], got {args.unfinished}")
+    if args.bundled and args.unfinished is not None:
+        raise UserError("--bundled regenerates the complete bundled demonstrations; "
+                        "--unfinished does not apply")
     if args.bundled:
         jobs = [(seed, DATA_DIR / f"{args.task}_{seed}.npz") for seed in BUNDLED_SEEDS]
     elif args.output:
@@ -54,17 +75,19 @@ def run(args):
     for target in [p for _, p in jobs] + ([Path(args.html)] if args.html else []):
         if not target.resolve().parent.is_dir():
             raise UserError(f"cannot write {target}: no directory {target.parent}")
+    from screwlfd_drake.demonstration import truncate
+    from screwlfd_drake.fixtures.demo_recorder import save_bundled
     for seed, path in jobs:
-        demo, report = record_demonstration(args.task, seed, unfinished=args.unfinished,
-                                            html=args.html if not args.bundled else None)
-        if not report.success:
+        demo, success, summary = TEACHERS[args.task](
+            seed, args.html if not args.bundled else None)
+        if not success:
             raise UserError(f"the {args.task} demonstration (seed {seed}) did not reach the "
                             f"task's success state; nothing written")
+        if args.unfinished is not None:
+            demo = truncate(demo, args.unfinished)
         if args.bundled:
-            _save_compact(demo, path)
+            save_bundled(demo, path)
         else:
             save_demonstration(demo, path)
-        print(f"{path}: {demo.num_samples} samples, {demo.t[-1]:.2f} s, contact onset at "
-              f"sample {demo.contact_onset} ({report.onset_force_N:.1f} N), peak "
-              f"{report.peak_force_N:.1f} N, simulated at {report.real_time_factor:.2f}x real time")
+        print(f"{path}: {demo.num_samples} samples, {demo.t[-1]:.2f} s, {summary}", flush=True)
     return 0
