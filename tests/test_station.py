@@ -108,14 +108,11 @@ def test_release_drops_the_object_and_closing_regrasps_it():
 
 def test_hardware_station_over_lcm_loopback():
     """The hardware station against a loopback driver on memq:// (no network)."""
-    from drake import (lcmt_force_torque, lcmt_panda_command, lcmt_schunk_wsg_command)
+    from drake import lcmt_force_torque
     from pydrake.lcm import DrakeLcm
-    from pydrake.manipulation import (PandaCommandReceiver, PandaControlMode, PandaStatusSender,
-                                      SchunkWsgCommandReceiver, SchunkWsgStatusSender)
     from pydrake.systems.analysis import Simulator
-    from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
-    from pydrake.systems.primitives import Multiplexer
-    from drake import lcmt_panda_status, lcmt_schunk_wsg_status
+    from pydrake.systems.lcm import LcmInterfaceSystem
+    from screwlfd_drake.station.loopback_driver import build_loopback_driver
     from screwlfd_drake.station.hardware_station import (
         HardwareStationConfig, build_hardware_station, tool_mass_properties)
     from screwlfd_drake.station.ik import solve_ik
@@ -128,37 +125,9 @@ def test_hardware_station_over_lcm_loopback():
     b = DiagramBuilder()
     b.AddSystem(LcmInterfaceSystem(lcm))
     hw = b.AddSystem(build_hardware_station(lcm, c))
-    # The loopback "driver": joint status echoes the command, gripper likewise.
-    cmd_sub = b.AddSystem(LcmSubscriberSystem.Make(c.panda_command_channel, lcmt_panda_command, lcm,
-                                                   use_cpp_serializer=True))
-    receiver = b.AddSystem(PandaCommandReceiver(7, PandaControlMode.kPosition))
-    b.Connect(cmd_sub.get_output_port(), receiver.GetInputPort("lcmt_panda_command"))
-    # (what the driver holds before the first command arrives)
-    b.Connect(b.AddSystem(ConstantVectorSource(Q_HOME)).get_output_port(),
-              receiver.GetInputPort("position_measured"))
-    status = b.AddSystem(PandaStatusSender(7))
-    zeros = b.AddSystem(ConstantVectorSource(np.zeros(7)))
-    for name in ("position_commanded", "position_measured"):
-        b.Connect(receiver.get_output_port(), status.GetInputPort(name))
-    for name in ("velocity_commanded", "velocity_measured", "acceleration_commanded",
-                 "torque_commanded", "torque_measured", "torque_external"):
-        b.Connect(zeros.get_output_port(), status.GetInputPort(name))
-    b.Connect(status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
-        c.panda_status_channel, lcmt_panda_status, lcm, publish_period=1e-3,
-        use_cpp_serializer=True)).get_input_port())
-    hand_sub = b.AddSystem(LcmSubscriberSystem.Make(c.hand_command_channel, lcmt_schunk_wsg_command,
-                                                    lcm, use_cpp_serializer=True))
-    wsg = b.AddSystem(SchunkWsgCommandReceiver())
-    b.Connect(hand_sub.get_output_port(), wsg.get_input_port())
-    wsg_state = b.AddSystem(Multiplexer([1, 1]))
-    b.Connect(wsg.GetOutputPort("position"), wsg_state.get_input_port(0))
-    b.Connect(b.AddSystem(ConstantVectorSource([0.0])).get_output_port(), wsg_state.get_input_port(1))
-    wsg_status = b.AddSystem(SchunkWsgStatusSender())
-    b.Connect(wsg_state.get_output_port(), wsg_status.GetInputPort("u0"))
-    b.Connect(wsg.GetOutputPort("force_limit"), wsg_status.GetInputPort("u1"))
-    b.Connect(wsg_status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
-        c.hand_status_channel, lcmt_schunk_wsg_status, lcm, publish_period=1e-3,
-        use_cpp_serializer=True)).get_input_port())
+    # The loopback "driver": joint status echoes the command, gripper likewise;
+    # the sensor message is this test's own (below).
+    b.AddSystem(build_loopback_driver(lcm, c, Q_HOME, publish_sensor=False))
 
     plant, frame_E = make_control_plant()
     X_WE = RigidTransform(X_E_down(0.3), [0.45, 0.1, 0.3])

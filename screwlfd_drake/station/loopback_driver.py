@@ -55,10 +55,11 @@ class FreeToolSensor(LeafSystem):
         msg.tx, msg.ty, msg.tz = (float(x) for x in tau_S)
 
 
-def build_loopback_driver(lcm, config, q0, period=1e-3):
+def build_loopback_driver(lcm, config, q0, period=1e-3, publish_sensor=True):
     """Diagram publishing arm and hand status for the commands on `lcm`.
 
-    q0: what the arm reports before its first command. Returns the Diagram;
+    q0: what the arm reports before its first command. publish_sensor: also
+    the free tool's sensor message (off: the caller publishes its own). Returns the Diagram;
     add it beside the hardware station (and an LcmInterfaceSystem) in one
     builder.
     """
@@ -84,10 +85,11 @@ def build_loopback_driver(lcm, config, q0, period=1e-3):
         config.panda_status_channel, lcmt_panda_status, lcm, publish_period=period,
         use_cpp_serializer=True)).get_input_port())
 
-    sensor = b.AddSystem(FreeToolSensor())
-    b.Connect(receiver.get_output_port(), sensor.get_input_port())
-    b.Connect(sensor.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
-        config.ft_channel, lcmt_force_torque, lcm, publish_period=period)).get_input_port())
+    if publish_sensor:
+        sensor = b.AddSystem(FreeToolSensor())
+        b.Connect(receiver.get_output_port(), sensor.get_input_port())
+        b.Connect(sensor.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
+            config.ft_channel, lcmt_force_torque, lcm, publish_period=period)).get_input_port())
 
     hand_commands = b.AddSystem(LcmSubscriberSystem.Make(
         config.hand_command_channel, lcmt_schunk_wsg_command, lcm, use_cpp_serializer=True))
