@@ -32,28 +32,32 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 class AweConfig:
     # Chosen once on the synthetic generator (seeds 0..29), never on the
     # evaluation demos: see segmentation_eval.choose_hyperparameters.
-    tolerance_translation_m: float = 0.001
-    tolerance_rotation_deg: float = 1.0
+    tolerance_translation_m: float = 0.0005
+    tolerance_rotation_deg: float = 0.5
 
 
-def span_errors(q, p, i, starts, params):
-    """e[m]: worst reconstruction error of the frames strictly inside span starts[m]..i.
+def pair_coordinates(q, p, params):
+    """Z[j, k] = [(p_k - p_j) / tol_p, log(R_j^T R_k) / tol_r] for all frames j, k: (n, n, 6).
 
-    In the coordinates z = [(p - p_j) / tol_p, log(R_j^T R) / tol_r] the
-    linear interpolation (lerp and slerp with one parameter u) from pose j
-    to pose i is exactly the chord from 0 to z_i; a pose's error is its
-    distance to the chord.
+    In these coordinates the linear interpolation (lerp and slerp with one
+    parameter u) from pose j to pose i is exactly the chord from 0 to Z[j, i].
     """
+    qc = geometry.quaternion_conjugate(q)[:, None, :]
+    rot = geometry.quaternion_to_rotvec(geometry.quaternion_multiply(qc, q[None, :, :]))
+    return np.concatenate([(p[None, :, :] - p[:, None, :]) / params.tolerance_translation_m,
+                           rot / np.deg2rad(params.tolerance_rotation_deg)], axis=-1)
+
+
+def span_errors(Z, i, starts):
+    """e[m]: worst reconstruction error (distance to the chord) inside span starts[m]..i."""
     j = np.asarray(starts)
-    k = np.arange(int(j.min()), i + 1)      # every frame any span holds, and the end
-    qc = geometry.quaternion_conjugate(q[j])[:, None, :]
-    rot = geometry.quaternion_to_rotvec(geometry.quaternion_multiply(qc, q[None, k, :]))
-    z = np.concatenate([(p[None, k, :] - p[j][:, None, :]) / params.tolerance_translation_m,
-                        rot / np.deg2rad(params.tolerance_rotation_deg)], axis=-1)  # (J, K, 6)
+    a = int(j.min())
+    z = Z[j, a:i + 1]                       # (J, K, 6): every frame any span holds, and the end
     chord = z[:, -1, :]
     cc = np.einsum("jc,jc->j", chord, chord)
     u = np.clip(np.einsum("jkc,jc->jk", z, chord) / np.where(cc > 0, cc, 1.0)[:, None], 0.0, 1.0)
     e = np.linalg.norm(z - u[..., None] * chord[:, None, :], axis=-1)
+    k = np.arange(a, i + 1)
     inside = (k[None, :] > j[:, None]) & (k[None, :] < i)
     return np.where(inside, e, 0.0).max(axis=1)
 
@@ -67,12 +71,13 @@ def waypoints(q, p, params=None):
     """
     params = params or AweConfig()
     n = len(p)
+    Z = pair_coordinates(q, p, params)
     count = np.zeros(n, dtype=int)
     prev = np.zeros(n, dtype=int)
     for i in range(1, n):
         for level in np.unique(count[:i]):
             js = np.flatnonzero(count[:i] == level)
-            ok = span_errors(q, p, i, js, params) <= 1.0
+            ok = span_errors(Z, i, js) <= 1.0
             ok |= js == i - 1  # nothing in between: always reconstructs
             if ok.any():
                 prev[i] = int(js[np.argmax(ok)])  # ties: the earliest start

@@ -7,11 +7,11 @@ T_a as long as the single screw motion from T_a to the current pose T_b
 every pose in between; when it no longer does, the segment ends at the last
 pose that still fitted and the next one starts there.
 
-Reconstruction error of a pose: its distance to the screw path, each pose
-projected onto the path by a search over u on a grid fine enough for an
-eighth of the tolerance; the distance of two poses is the larger of
-|dp| / tolerance_translation_m and angle / tolerance_rotation_deg, so a
-segment fits when every error is at most 1.
+Reconstruction error of a pose: its distance to the screw path (projected
+onto it through its twist coordinates, `screw_path_error`); the distance
+of two poses is the larger of |dp| / tolerance_translation_m and
+angle / tolerance_rotation_deg, so a segment fits when every error is at
+most 1.
 
 Runs on 50 Hz frames of the smoothed grasped interval, followed by our dwell
 cleanup (`segmentation_pipeline`).
@@ -29,33 +29,34 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 class HgsConfig:
     # Chosen once on the synthetic generator (seeds 0..29), never on the
     # evaluation demos: see segmentation_eval.choose_hyperparameters.
-    tolerance_translation_m: float = 0.001
-    tolerance_rotation_deg: float = 1.0
-
-
-def _quat(R):
-    return geometry.rotation_to_quaternion(R)
+    tolerance_translation_m: float = 0.00025
+    tolerance_rotation_deg: float = 0.25
 
 
 def screw_path_error(R, p, a, b, params):
-    """Largest normalized distance of poses a..b to the screw from pose a to pose b."""
+    """Largest normalized distance of poses a..b to the screw from pose a to pose b.
+
+    Each pose is projected onto the path through its own twist coordinates:
+    a pose on the screw T_a exp(xi u) has log(T_a^-1 T) = u xi exactly, so u
+    is the projection of its log onto xi (rotation and translation weighed by
+    their tolerances), clipped to [0, 1]; the error is the pose distance to
+    the path point at that u (an upper bound on the distance to the path).
+    """
     tol_p = params.tolerance_translation_m
     tol_r = np.deg2rad(params.tolerance_rotation_deg)
-    Rat = R[a].T
-    R_rel = Rat @ R[a:b + 1]
+    R_rel = R[a].T @ R[a:b + 1]
     p_rel = (p[a:b + 1] - p[a]) @ R[a]  # R_a^T (p - p_a), row-wise
-    xi = geometry.log_se3_matrix(R_rel[-1], p_rel[-1])
-    # Grid over u: spacing a quarter of the tolerance along the demonstrated path.
-    steps = np.maximum(np.linalg.norm(np.diff(p_rel, axis=0), axis=1) / tol_p,
-                       np.linalg.norm(geometry.relative_twists(R_rel, p_rel)[:, :3], axis=1) / tol_r)
-    k = int(np.clip(np.ceil(4.0 * steps.sum()) + 2, 8, 2000))
-    u = np.linspace(0.0, 1.0, k)
-    R_path, p_path = geometry.exp_se3_matrix(np.broadcast_to(xi, (k, 6)), u)
-    dp = np.linalg.norm(p_rel[:, None, :] - p_path[None, :, :], axis=-1) / tol_p
-    dots = np.abs(_quat(R_rel) @ _quat(R_path).T)
+    logs = geometry.log_se3_matrix(R_rel, p_rel)
+    xi = logs[-1]
+    w = np.array([1 / tol_r] * 3 + [1 / tol_p] * 3) ** 2
+    xx = float(xi @ (w * xi))
+    u = np.clip(logs @ (w * xi) / xx, 0.0, 1.0) if xx > 0 else np.zeros(len(logs))
+    R_path, p_path = geometry.exp_se3_matrix(np.broadcast_to(xi, (len(u), 6)), u)
+    dp = np.linalg.norm(p_rel - p_path, axis=1) / tol_p
+    dots = np.abs(np.einsum("ij,ij->i", geometry.rotation_to_quaternion(R_rel),
+                            geometry.rotation_to_quaternion(R_path)))
     dr = 2.0 * np.arccos(np.clip(dots, 0.0, 1.0)) / tol_r
-    # Each pose is projected onto the path (nearest grid point); the worst one counts.
-    return float(np.min(np.maximum(dp, dr), axis=1).max())
+    return float(np.maximum(dp, dr).max())
 
 
 def segment_frames(R, p, params=None):

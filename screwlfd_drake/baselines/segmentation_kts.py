@@ -32,7 +32,7 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 class KtsConfig:
     # Chosen once on the synthetic generator (seeds 0..29), never on the
     # evaluation demos: see segmentation_eval.choose_hyperparameters.
-    penalty: float = 1.0            # C
+    penalty: float = 3.0            # C
     max_change_points: int = 30     # m_max per grasped interval
 
 
