@@ -27,10 +27,13 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 
 @dataclass
 class HgsConfig:
-    # Chosen once on the synthetic generator (seeds 0..29), never on the
-    # evaluation demos: see segmentation_eval.choose_hyperparameters.
-    tolerance_translation_m: float = 0.00025
-    tolerance_rotation_deg: float = 0.25
+    # Chosen once on the synthetic generator (30 seeds), never on the
+    # evaluation demos (segmentation_eval.choose_hyperparameters): the best
+    # mean F1@0.5 s, ties by the lower VI. F1@0.5 is 1.00 from 0.05 to 2 mm
+    # (deg), VI lowest at 0.05; 0.025 falls apart (F1 0.32): below the
+    # smoothed tremor.
+    tolerance_translation_m: float = 0.00005
+    tolerance_rotation_deg: float = 0.05
 
 
 def screw_path_error(R, p, a, b, params):

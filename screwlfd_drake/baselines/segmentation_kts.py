@@ -30,8 +30,9 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 
 @dataclass
 class KtsConfig:
-    # Chosen once on the synthetic generator (seeds 0..29), never on the
-    # evaluation demos: see segmentation_eval.choose_hyperparameters.
+    # Chosen once on the synthetic generator (30 seeds), never on the
+    # evaluation demos (segmentation_eval.choose_hyperparameters): the best
+    # mean F1@0.5 s (0.98 at C = 3; 1: 0.96, 10: 0.63).
     penalty: float = 3.0            # C
     max_change_points: int = 30     # m_max per grasped interval
 
