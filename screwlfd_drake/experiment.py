@@ -62,7 +62,15 @@ def learn_experiment_skill(e: Experiment):
     """
     import dataclasses
     from screwlfd_drake.learning.skill import learn
+    from screwlfd_drake.tasks import make_task
     skill, trace = learn(load_experiment_demonstration(e), return_trace=True)
+    if getattr(make_task(e.task), "starts_in_contact", False):
+        # The trial starts where the demonstration's contact phase starts (the
+        # screw pre-inserted and grasped): no free-space motion, no approach
+        # to check, as the paper runs it ("execution begins directly in the
+        # contact phase"); the reverse skill ends at release.
+        skill = dataclasses.replace(skill, forward_dmp=None, reverse_dmp=None,
+                                    needs_alignment=False)
     if e.method == "dmp_twist_admittance":
         from screwlfd_drake.baselines.twist_primitives import twist_skill
         skill = twist_skill(skill, trace)

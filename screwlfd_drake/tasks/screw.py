@@ -35,6 +35,8 @@ class ScrewTask(Task):
     wrench_limits = {"screw": {"force_limit_N": 25.0, "torque_limit_Nm": 3.0,
                                "tz_limit_Nm": 10.0}}
     grasp_width = 2 * HEAD_RADIUS
+    # Trials start grasped on the pre-inserted screw, in the contact phase.
+    starts_in_contact = True
 
     def __init__(self, threads_remaining=DEMO_THREADS, reverse_threads_remaining=0.0):
         self.threads_remaining = float(threads_remaining)
