@@ -27,7 +27,8 @@ TASKS = ("peg", "lock", "battery", "screw")
 SYNTHETIC = "synthetic"
 TOLERANCES_S = (0.2, 0.5, 0.8)
 # column -> table header; the F1 columns are higher-better, the others lower-better.
-COLUMNS = {"f1_0.2": "F1@.2", "f1_0.5": "F1@.5", "f1_0.8": "F1@.8", "vi": "VI", "count_error": "Cnt."}
+COLUMNS = {"f1_0.2": "F1@.2", "f1_0.5": "F1@.5", "f1_0.8": "F1@.8", "vi": "VI",
+           "count_error": "Cnt."}
 HIGHER_BETTER = {"f1_0.2", "f1_0.5", "f1_0.8"}
 
 
@@ -206,7 +207,7 @@ def plot_f1(scores, f, column="f1_0.2"):
                     alpha=0.7, markersize=4)
         ax.plot([], [], "o", color=color, label=m)
     ax.set_xticks(np.arange(len(tasks)), tasks)
-    ax.set_ylabel(COLUMNS[column] + " (boundary F1 at 0.2 s)" if column == "f1_0.2" else COLUMNS[column])
+    ax.set_ylabel(f"boundary F1 at {column[3:]} s" if column in HIGHER_BETTER else COLUMNS[column])
     ax.set_ylim(-0.05, 1.05) if column in HIGHER_BETTER else None
     ax.legend(ncol=len(methods), loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
     fig.tight_layout()

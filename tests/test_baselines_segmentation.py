@@ -40,7 +40,7 @@ def test_kts_variance_matches_its_definition():
 
 def test_kts_finds_the_changes_of_a_piecewise_constant_signal():
     rng = np.random.default_rng(1)
-    levels = [np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 0.0]), np.array([1.0, 0, 0])]
+    levels = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 0], [1.0, 0, 0]])
     X = np.concatenate([np.broadcast_to(v, (n, 3)) for v, n in zip(levels, (40, 25, 30, 50))])
     X = X + 0.05 * rng.standard_normal(X.shape)
     assert kts.change_points(X, penalty=1.0, max_change_points=10) == [0, 40, 65, 95]
@@ -49,7 +49,8 @@ def test_kts_finds_the_changes_of_a_piecewise_constant_signal():
 
 
 def test_awe_needs_a_waypoint_at_a_corner_only():
-    p = np.concatenate([line(30, [0, 0, 0], [0.03, 0, 0]), line(30, [0.03, 0, 0], [0.03, 0.02, 0])[1:]])
+    p = np.concatenate([line(30, [0, 0, 0], [0.03, 0, 0]),
+                        line(30, [0.03, 0, 0], [0.03, 0.02, 0])[1:]])
     q = np.tile([1.0, 0, 0, 0], (len(p), 1))
     assert awe.waypoints(q, p) == [0, 29, len(p) - 1]
 

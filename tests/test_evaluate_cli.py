@@ -1,4 +1,4 @@
-"""`screwlfd evaluate SWEEP.yaml -o report/`: bad sweeps fail in one line, good ones write a report."""
+"""`screwlfd evaluate SWEEP.yaml -o report/`: bad sweeps fail in one line, good ones report."""
 
 import pytest
 
@@ -45,7 +45,8 @@ def test_output_parent_must_exist(tmp_path, capsys):
 
 
 def test_sweep_writes_table_csv_and_plot(tmp_path, capsys):
-    sweep = write(tmp_path, "kind: segmentation\nmethods: [ours, kts]\ntasks: [peg]\nseeds: [0, 1]\n")
+    sweep = write(tmp_path, "kind: segmentation\nmethods: [ours, kts]\ntasks: [peg]\n"
+                            "seeds: [0, 1]\n")
     out = tmp_path / "report"
     assert main(["evaluate", str(sweep), "-o", str(out)]) == 0
     captured = capsys.readouterr()
@@ -60,5 +61,6 @@ def test_failed_sweep_leaves_an_existing_report(tmp_path):
     out = tmp_path / "report"
     out.mkdir()
     (out / "segmentation.md").write_text("old")
-    assert main(["evaluate", str(write(tmp_path, "kind: segmentation\nmethods: [x]\n")), "-o", str(out)]) == 2
+    bad = write(tmp_path, "kind: segmentation\nmethods: [x]\n")
+    assert main(["evaluate", str(bad), "-o", str(out)]) == 2
     assert (out / "segmentation.md").read_text() == "old"

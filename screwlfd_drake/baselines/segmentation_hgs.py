@@ -87,4 +87,5 @@ def segment(R, p, config=None, rate_hz=1000.0, smoothed=False, params=None):
 
 
 segment_demonstration = demonstration_segmenter(segment)
-segment_demonstration.__doc__ = "HGS segmentation of a demonstration's contact phase (a Segmentation)."
+segment_demonstration.__doc__ = (
+    "HGS segmentation of a demonstration's contact phase (a Segmentation).")

@@ -15,9 +15,9 @@ Ours, where the paper leaves it to the user: the descriptor of a 50 Hz frame
 is the mean, over the frame's 20 steps, of the same direction-only twist
 features (d_w, d_v) our method uses (unit rotation axis, unit translation
 direction, zero where negligible), so the comparison isolates the change-point
-principle; the kernel is linear (as KTS uses for its descriptors), which
-makes v(a, b) an O(1) prefix-sum query. Followed by our dwell cleanup
-(`segmentation_pipeline`).
+principle; the kernel is the dot product of descriptors (linear), which
+makes v(a, b) an O(1) prefix-sum query; m_max is 30 per grasped interval.
+Followed by our dwell cleanup (`segmentation_pipeline`).
 """
 
 from dataclasses import dataclass
@@ -96,4 +96,5 @@ def segment(R, p, config=None, rate_hz=1000.0, smoothed=False, params=None):
 
 
 segment_demonstration = demonstration_segmenter(segment)
-segment_demonstration.__doc__ = "KTS segmentation of a demonstration's contact phase (a Segmentation)."
+segment_demonstration.__doc__ = (
+    "KTS segmentation of a demonstration's contact phase (a Segmentation).")

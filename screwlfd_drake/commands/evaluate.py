@@ -75,8 +75,9 @@ def run_segmentation_sweep(sweep, out_dir, command):
     from screwlfd_drake import segmentation_eval as ev
 
     total = len(sweep.methods) * len(sweep.tasks) * len(sweep.seeds)
-    print(f"segmentation sweep: {len(sweep.methods)} method(s) x {len(sweep.tasks) * len(sweep.seeds)}"
-          f" demonstration(s) = {total} segmentations", file=sys.stderr, flush=True)
+    n_demos = len(sweep.tasks) * len(sweep.seeds)
+    print(f"segmentation sweep: {len(sweep.methods)} method(s) x {n_demos} demonstration(s) "
+          f"= {total} segmentations", file=sys.stderr, flush=True)
 
     def progress(done, n, s):
         print(f"[{done:>{len(str(n))}}/{n}] {s.method:<5} {s.task}_{s.seed:<3} "
