@@ -9,7 +9,9 @@ line naming it) and a runner, registered in `SWEEP_KINDS`. Kinds:
   (one row per method x demonstration) and segmentation.png (boxplots of
   boundary F1 at 0.2 s per method per task).
 
-A `trials` kind (many simulated trials) can be added as another entry.
+- `trials`: methods x tasks x directions x complete/unfinished x seeds of
+  simulated trials (trial_sweep.py); writes report/trials.md (the paper's
+  success tables), trials.csv (one row per trial) and trials.png.
 Every output file is written only after the whole sweep has run, each one
 atomically: a failed or interrupted run leaves an existing report as it was.
 """
@@ -22,6 +24,8 @@ from typing import List
 import yaml
 
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.trial_sweep import TrialSweep
+from screwlfd_drake.trial_sweep import check as check_trial_sweep
 
 
 def add_arguments(p):
@@ -94,8 +98,15 @@ def run_segmentation_sweep(sweep, out_dir, command):
 
 
 # kind -> (schema, check(sweep, label), run(sweep, out_dir, command) -> files)
+def run_trial_sweep(sweep, out_dir, command):
+    """The paper's success tables (trial_sweep.py): trials.md, trials.csv, trials.png."""
+    from screwlfd_drake import trial_sweep
+    return trial_sweep.report_files(trial_sweep.run(sweep), sweep, command)
+
+
 SWEEP_KINDS = {
     "segmentation": (SegmentationSweep, check_segmentation_sweep, run_segmentation_sweep),
+    "trials": (TrialSweep, check_trial_sweep, run_trial_sweep),
 }
 
 

@@ -1,0 +1,16 @@
+# The paper's Tables I and II (success rates from complete and unfinished
+# demonstrations): 4 methods x 4 tasks x forward/reverse x 5 seeded trials
+# per cell, 320 simulated trials. Run with:
+#   screwlfd evaluate experiments/paper_tables.yaml -o report/
+# (hours on 2 cores; trim methods/tasks/trials_per_cell for a quicker look).
+kind: trials
+methods: [ours, dmp, dmp_admittance, dmp_twist_admittance]
+tasks: [peg, battery, lock, screw]
+directions: [forward, reverse]
+demonstrations: [complete, unfinished]
+unfinished_fraction: {peg: 0.6, lock: 0.8, battery: 0.8, screw: 0.5}
+trials_per_cell: 5
+first_seed: 1
+teacher_seed: 0
+duration_s: 60
+workers: 0
