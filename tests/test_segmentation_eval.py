@@ -96,3 +96,25 @@ def test_missing_bundled_demo_is_a_user_error():
 def test_synthetic_task_has_ground_truth():
     demo = ev.load_task_demo(ev.SYNTHETIC, 2)
     assert demo.boundaries is not None and len(demo.boundaries) >= 1
+
+
+def test_hyperparameter_choice_is_best_f1_then_lowest_vi(monkeypatch):
+    from screwlfd_drake.demonstration import contact_phase
+    from screwlfd_drake.learning.segmentation import Segmentation
+
+    def shifted(shift):
+        """Ground-truth segments with every transition `shift` samples late (< 0: one segment)."""
+        def fn(demo):
+            onset, end = contact_phase(demo)
+            b = [int(x) for x in demo.boundaries]
+            b = [b[0]] + ([x + shift for x in b[1:]] if shift >= 0 else []) + [end]
+            return Segmentation(segments=list(zip(b[:-1], b[1:])), contact=(onset, end))
+        return fn
+
+    monkeypatch.setitem(ev.CANDIDATES, "fake", ("shift", (100, 0, -1)))
+    monkeypatch.setattr(ev, "baseline_with", lambda name, v: shifted(v))
+    param, rows, chosen = ev.choose_hyperparameters(seeds=[0, 4], names=("fake",))["fake"]
+    assert param == "shift" and [r[0] for r in rows] == [100, 0, -1]
+    (_, f1_late, vi_late), (_, f1_exact, vi_exact), (_, f1_none, _) = rows
+    assert f1_late == f1_exact == 1.0 and vi_exact == 0.0 < vi_late and f1_none < 1.0
+    assert chosen == 0  # equal F1@0.5, lower VI
