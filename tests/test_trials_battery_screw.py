@@ -79,3 +79,29 @@ _SCREW_LOOP = ("the 6D admittance (paper's M, B, K) against the grasped screw on
 @pytest.mark.parametrize("unfinished", [1.0, 0.6])
 def test_screw_trial(direction, unfinished):
     check(run_trial(experiment("screw", direction, unfinished)), unfinished)
+
+
+def test_regrasp_closes_only_after_the_rewound_hand_settled():
+    from tests.systems.test_skill_supervisor import Harness
+    from screwlfd_drake.controller_config import RegraspConfig
+    rg = RegraspConfig(enabled=True, rotate_speed_rad_s=1.0, open_duration_s=0.1,
+                       close_duration_s=0.1, settle_duration_s=0.3)
+    h = Harness("forward", n=1, regrasp=rg)
+    h.tick(2)
+    h.pulse("contact")
+    h.tick(2)
+    h.set("rotation", np.radians(91.0))
+    h.tick()
+    h.set("rotation", 0.0)
+    ticks = 0
+    while h.mode() != SkillMode.REGRASP_ROTATE and ticks < 500:
+        h.tick()
+        ticks += 1
+    ticks = 0
+    while h.mode() != SkillMode.REGRASP_CLOSE and ticks < 3000:
+        h.tick()
+        ticks += 1
+        if ticks == 1600:  # rewound (pi / 2 at 1 rad/s), still open
+            assert h.out("rewind_angle") == pytest.approx(np.pi / 2)
+            assert h.out("hand.command") == 0.0
+    assert 1870 <= ticks <= 1873  # pi / 2 s of rewind + 0.3 s settle
