@@ -10,7 +10,3 @@ demonstration:
 randomization_seed: 1
 simulation:
   duration_s: 200
-controller:
-  # The station's weld grasp snaps out any tracking lag left when the hand
-  # closes: hold still 0.5 s after the rewind, as the teacher does.
-  regrasp: {settle_duration_s: 0.5}

@@ -107,11 +107,6 @@ class RegraspConfig:
     rotate_speed_rad_s: float = 0.5
     open_duration_s: float = 0.5
     close_duration_s: float = 0.5
-    # Ours: hold still, open, this long after the rewind before closing. The
-    # station's grasp is a weld, which snaps the arm's remaining tracking lag
-    # out in one step (0.8 deg at the wrist's 800 Nm/rad is ~11 Nm); a hand
-    # closes on a still tool. The screw experiments set 0.5 s.
-    settle_duration_s: float = 0.0
 
 
 @dataclass

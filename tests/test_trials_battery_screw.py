@@ -81,27 +81,23 @@ def test_screw_trial(direction, unfinished):
     check(run_trial(experiment("screw", direction, unfinished)), unfinished)
 
 
-def test_regrasp_closes_only_after_the_rewound_hand_settled():
-    from tests.systems.test_skill_supervisor import Harness
-    from screwlfd_drake.controller_config import RegraspConfig
-    rg = RegraspConfig(enabled=True, rotate_speed_rad_s=1.0, open_duration_s=0.1,
-                       close_duration_s=0.1, settle_duration_s=0.3)
-    h = Harness("forward", n=1, regrasp=rg)
-    h.tick(2)
-    h.pulse("contact")
-    h.tick(2)
-    h.set("rotation", np.radians(91.0))
-    h.tick()
-    h.set("rotation", 0.0)
-    ticks = 0
-    while h.mode() != SkillMode.REGRASP_ROTATE and ticks < 500:
-        h.tick()
-        ticks += 1
-    ticks = 0
-    while h.mode() != SkillMode.REGRASP_CLOSE and ticks < 3000:
-        h.tick()
-        ticks += 1
-        if ticks == 1600:  # rewound (pi / 2 at 1 rad/s), still open
-            assert h.out("rewind_angle") == pytest.approx(np.pi / 2)
-            assert h.out("hand.command") == 0.0
-    assert 1870 <= ticks <= 1873  # pi / 2 s of rewind + 0.3 s settle
+_BATTERY_FORWARD = (
+    "randomization seed 1 puts the bed 1.6 mm off across the cavity (0.5 mm side clearance): "
+    "the cell lands on the side wall's rim (lowest point 9.5 mm above the floor), slides and "
+    "tilts there (stalls at 8 deg), and the seat runs on in free air; the demonstrated approach "
+    "was not blocked, so no spiral search. With a small error (seeds 0, 7) the cell is in "
+    "(0.88 of its face inside) but the tilt never stalls: the load chatters between 6 and 19 "
+    "against the spring (the same admittance loop as peg forward)")
+_BATTERY_REVERSE = (
+    "the reversed tilt (cell up about its end at the spring) has no stop and is never "
+    "released (the spring keeps the load at ~2, threshold 0.1): it turns past 50 deg until "
+    "the wrench limit (38 s)")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("direction", [
+    pytest.param("forward", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_FORWARD)),
+    pytest.param("reverse", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_REVERSE))])
+@pytest.mark.parametrize("unfinished", [1.0, 0.8])  # 0.8 keeps part of the seating move
+def test_battery_trial(direction, unfinished):
+    check(run_trial(experiment("battery", direction, unfinished)), unfinished)

@@ -99,9 +99,8 @@ class SkillSupervisor(LeafSystem):
     reversed primitives), each until released or stalled -> RELEASED after
     the last -> REVERSE_DMP -> DONE. With regrasp enabled, a primitive whose
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
-    (rewinds rotate_back_rad about the axis, then holds still for
-    settle_duration_s) -> REGRASP_CLOSE -> the same primitive again from the
-    new pose. From any mode: SAFE_HOLD on abort,
+    (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
+    primitive again from the new pose. From any mode: SAFE_HOLD on abort,
     TIMEOUT after timeout_s; both hold the last pose.
 
     Early stall (ours, beyond the paper): the demonstration's alignment
@@ -222,9 +221,7 @@ class SkillSupervisor(LeafSystem):
             return self._enter(ph, t, SkillMode.REGRASP_ROTATE)
         if mode == SkillMode.REGRASP_ROTATE:
             phi = min(rg.rotate_speed_rad_s * elapsed, rg.rotate_back_rad)
-            settled = rg.settle_duration_s <= 0.0 or (
-                elapsed >= rg.rotate_back_rad / rg.rotate_speed_rad_s + rg.settle_duration_s)
-            if phi >= rg.rotate_back_rad and settled:
+            if phi >= rg.rotate_back_rad:
                 return self._enter(ph._replace(rewind=phi), t, SkillMode.REGRASP_CLOSE)
             return ph._replace(rewind=phi)
         if mode == SkillMode.REGRASP_CLOSE and elapsed >= rg.close_duration_s:
