@@ -26,7 +26,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.experiment_config import Experiment, controller_config, resolve
+from screwlfd_drake.experiment_config import Experiment, controller_config, resolve, station_config
 from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.pose_logging import PoseToVector
 from screwlfd_drake.systems.modes import EndReason, SkillMode
@@ -149,8 +149,9 @@ def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
     task = make_task(e.task)
     X_WO = task.randomize(np.random.default_rng(e.randomization_seed))
     builder = DiagramBuilder()
-    station = build_sim_station(task, X_WO, reverse=e.direction == "reverse",
-                                meshcat=meshcat, builder=builder)
+    station = build_sim_station(task, X_WO, config=station_config(e),
+                                reverse=e.direction == "reverse", meshcat=meshcat,
+                                builder=builder)
     controller, ik, loggers = add_controller(builder, station.diagram, skill, e, station.q0)
     diagram = builder.Build()
     diagram.set_name(f"{e.task}_{e.direction}")

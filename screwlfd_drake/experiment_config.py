@@ -72,6 +72,8 @@ class Experiment:
     # Overrides of the task's ControllerConfig (controller_config.py), as a
     # mapping of its fields; checked against that schema when loaded.
     controller: Dict[str, Any] = field(default_factory=dict)
+    # Overrides of the simulated station's StationConfig (station/config.py).
+    station: Dict[str, Any] = field(default_factory=dict)
     # Folder the YAML came from; relative paths resolve against it. Not a YAML field.
     base_dir: Optional[str] = None
 
@@ -128,6 +130,20 @@ def controller_config(e: Experiment, label="experiment"):
                            defaults=config)
 
 
+def station_config(e: Experiment, label="experiment"):
+    """The simulated station's StationConfig with the experiment's `station` overrides."""
+    import yaml
+    from pydrake.common.yaml import yaml_load_typed
+    from screwlfd_drake.config_io import check_tree
+    from screwlfd_drake.station.config import StationConfig
+
+    if not e.station:
+        return StationConfig()
+    check_tree(e.station, StationConfig, "station", label)
+    return yaml_load_typed(schema=StationConfig, data=yaml.safe_dump(e.station),
+                           defaults=StationConfig())
+
+
 def load_experiment(path) -> Experiment:
     """An Experiment from a YAML file, validated; UserError naming the field if bad."""
     e = load_yaml_config(Experiment, path)
@@ -136,4 +152,5 @@ def load_experiment(path) -> Experiment:
     e.base_dir = str(Path(path).resolve().parent)
     validate(e, str(path))
     controller_config(e, str(path))  # report a bad override now, not mid-run
+    station_config(e, str(path))
     return e

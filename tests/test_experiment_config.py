@@ -52,3 +52,13 @@ def test_controller_overrides_layer_over_the_task_defaults(tmp_path):
 def test_bad_controller_overrides_name_the_field(tmp_path, text, message):
     with pytest.raises(UserError, match=message):
         load_experiment(write(tmp_path, text))
+
+
+def test_station_overrides(tmp_path):
+    from screwlfd_drake.experiment_config import station_config
+    e = load_experiment(write(tmp_path, "station: {point_contact_stiffness: 10000, "
+                                        "ft_sensor: {lowpass_cutoff_hz: 50}}"))
+    config = station_config(e)
+    assert config.point_contact_stiffness == 10000 and config.ft_sensor.lowpass_cutoff_hz == 50
+    with pytest.raises(UserError, match="station.ft_sensor.cutoff: unknown field"):
+        load_experiment(write(tmp_path, "station: {ft_sensor: {cutoff: 50}}"))
