@@ -82,9 +82,9 @@ def learn_experiment_skill(e: Experiment):
     return skill
 
 
-def build_method_controller(skill, e: Experiment):
+def build_method_controller(skill, e: Experiment, simulated=True):
     """The controller Diagram of the experiment's method and direction."""
-    config = controller_config(e)
+    config = controller_config(e, simulated=simulated)
     if e.method in ("dmp", "dmp_admittance"):
         from screwlfd_drake.baselines.dmp_controller import build_dmp_controller
         if skill.provenance.get("method") != e.method:
@@ -109,7 +109,7 @@ class TrialDiagram:
     experiment: Experiment
 
 
-def add_controller(builder, station_diagram, skill, e: Experiment, q0):
+def add_controller(builder, station_diagram, skill, e: Experiment, q0, simulated=True):
     """Adds the skill's controller and the pose-to-joint stage, wired to a station
     (simulated or hardware: the same ports), and the trial's loggers.
 
@@ -118,7 +118,7 @@ def add_controller(builder, station_diagram, skill, e: Experiment, q0):
     """
     from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
 
-    controller = builder.AddSystem(build_method_controller(skill, e))
+    controller = builder.AddSystem(build_method_controller(skill, e, simulated))
     stage, ik = make_pose_to_joint_stage(q0, e.simulation.time_step_s)
     builder.AddSystem(stage)
     s = station_diagram

@@ -114,8 +114,21 @@ def resolve(e: Experiment, relative: str) -> Path:
     return path
 
 
-def controller_config(e: Experiment, label="experiment"):
-    """The task's ControllerConfig with the experiment's `controller` overrides."""
+# Adjustments of the paper's controller parameters for our SIMULATED station,
+# applied before the experiment's own overrides (never on hardware). Why:
+# the simulated arm tracks its joint command ~40 ms late (stiff implicit PD
+# without velocity feed-forward, station/config.py), where Franka's own
+# joint controller lags a few ms. Against that lag the paper's translational
+# admittance damping B = 40 Ns/m lets the axial channel bounce at ~10 Hz on a
+# stiff contact (a peg on the hole floor reaches the 25 N limit); three times
+# the damping restores the margin (measured: screwlfd run on
+# experiments/peg_forward.yaml, seed 1: wrench_limit with 40, success with 120).
+SIMULATED_STATION_ADJUSTMENTS = {"admittance_6d": {"B_diag": [120.0, 120.0, 120.0, 3.0, 3.0, 3.0]}}
+
+
+def controller_config(e: Experiment, label="experiment", simulated=True):
+    """The task's ControllerConfig, adjusted for the simulated station (if
+    `simulated`), with the experiment's `controller` overrides on top."""
     import yaml
     from pydrake.common.yaml import yaml_load_typed
     from screwlfd_drake.config_io import check_tree
@@ -123,11 +136,13 @@ def controller_config(e: Experiment, label="experiment"):
 
     config = controller_config_for_task(e.task)
     config.supervisor.timeout_s = e.simulation.duration_s
-    if not e.controller:
-        return config
-    check_tree(e.controller, ControllerConfig, "controller", label)
-    return yaml_load_typed(schema=ControllerConfig, data=yaml.safe_dump(e.controller),
-                           defaults=config)
+    layers = ([SIMULATED_STATION_ADJUSTMENTS] if simulated else []) + (
+        [e.controller] if e.controller else [])
+    for layer in layers:
+        check_tree(layer, ControllerConfig, "controller", label)
+        config = yaml_load_typed(schema=ControllerConfig, data=yaml.safe_dump(layer),
+                                 defaults=config)
+    return config
 
 
 def station_config(e: Experiment, label="experiment"):

@@ -53,7 +53,7 @@ def build_hardware_diagram(e, skill, lcm, q0, config=None, loopback=False):
     if loopback:
         from screwlfd_drake.station.loopback_driver import build_loopback_driver
         builder.AddSystem(build_loopback_driver(lcm, config, q0))
-    controller, ik, loggers = add_controller(builder, station, skill, e, q0)
+    controller, ik, loggers = add_controller(builder, station, skill, e, q0, simulated=False)
     diagram = builder.Build()
     diagram.set_name(f"{e.task}_{e.direction}_hardware")
     return diagram, controller, ik, loggers

@@ -40,6 +40,10 @@ def test_controller_overrides_layer_over_the_task_defaults(tmp_path):
                                         "controller: {admittance_6d: {B_diag: [80, 80, 80, 3, 3, 3]}}"))
     config = controller_config(e)
     assert config.admittance_6d.B_diag == [80, 80, 80, 3, 3, 3]
+    # Without overrides: the simulated station's adjustment, and on hardware the paper's.
+    plain = load_experiment(write(tmp_path, "task: lock"))
+    assert controller_config(plain).admittance_6d.B_diag[:3] == [120, 120, 120]
+    assert controller_config(plain, simulated=False).admittance_6d.B_diag[:3] == [40, 40, 40]
     # The lock's own limits and weights are kept where nothing overrides them.
     assert config.limits.tz_limit_Nm == 0.6
     assert config.load_screw.kT_par == 30.0

@@ -37,10 +37,6 @@ def test_peg_reverse_complete():
     check(trial("peg", "reverse"), 1.0)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the peg reaches the floor (26 mm of 25 mm demonstrated) and then bounces at ~10 Hz "
-    "until the wrench limit trips: the axial 6D admittance (B = 40) against the floor "
-    "with the station's lagging joint control"))
 def test_peg_forward_complete():
     check(trial("peg", "forward"), 1.0)
 
