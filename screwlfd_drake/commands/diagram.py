@@ -35,6 +35,7 @@ def render(dot_text, output: Path):
     try:
         subprocess.run([dot, f"-T{output.suffix[1:]}", str(dot_path), "-o", str(tmp)],
                        check=True, capture_output=True, text=True)
+        tmp.chmod(0o644)  # a temporary file is private; the image is not
         tmp.replace(output)
     except subprocess.CalledProcessError as e:
         raise UserError(f"Graphviz failed on {dot_path}: {e.stderr.strip()}") from None

@@ -87,6 +87,7 @@ def run(args):
             tmp = Path(f.name)
         try:
             result.save_log(tmp)
+            tmp.chmod(0o644)  # a temporary file is private; the log is not
             tmp.replace(log)
         finally:
             tmp.unlink(missing_ok=True)
