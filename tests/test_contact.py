@@ -60,3 +60,28 @@ def test_approach_axis_in_ee_frame():
     R[:] = Rz
     a = alignment_check(t, p, R, f, 500)
     np.testing.assert_allclose(a.approach_axis_E, Rz.T @ [0, 0, -1], atol=1e-9)
+
+
+def test_light_touch_that_continues_still_needs_alignment():
+    # The demonstration's force right after onset is below the contact
+    # threshold (a light touch), the motion keeps its direction: flagged,
+    # since "significant force" is the execution-time condition.
+    t, p, R, f = straight_line(500, 300, [0, 0, -1])
+    f[500, 2] = 2.6
+    f[501:, 2] = 1.0
+    a = alignment_check(t, p, R, f, 500)
+    assert a.needs_alignment
+
+
+def test_slide_on_the_rim_is_not_flagged():
+    # Landing beside the hole and sliding sideways into it at full force.
+    t, p, R, f = straight_line(500, 300, [0.9, 0, -0.44])
+    a = alignment_check(t, p, R, f, 500)
+    assert not a.needs_alignment and a.cosine < 0.9
+
+
+def test_stopped_with_the_force_along_the_approach_is_not_blocked():
+    t, p, R, f = straight_line(500, 300, [0, 0, 0])
+    f[500:, 2] = -5.0  # the reading points along the approach: no obstacle ahead
+    a = alignment_check(t, p, R, f, 500)
+    assert not a.needs_alignment and a.cosine == 0.0

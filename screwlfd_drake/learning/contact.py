@@ -3,9 +3,22 @@
 Onset is the first sample whose force norm reaches the threshold
 (parameters.yaml contact_detection.force_threshold_N = 2.5 N). The alignment
 check compares the motion direction over a short window before the onset with
-the one after it: if the EE keeps pushing the same way while the force is
-already significant, the intended motion is blocked by misalignment and the
-executor runs a spiral search after re-aligning the approach axis.
+the one after it.
+
+The paper: "If the directions remain consistent (i.e., high cosine
+similarity) while significant contact force is measured, the intended motion
+is considered blocked by misalignment." The two conditions are read at two
+different times. What the demonstration can tell is the first: the intended
+motion continues through the contact (an insertion along the approach), so
+the skill is flagged `needs_alignment` on the cosine alone. The second is an
+execution-time condition: contact (>= 2.5 N) with the flag set is the
+blocked motion, and the executor re-aligns the approach axis and runs the
+spiral search, which ends by itself once the axial force drops (an aligned
+start costs a short search). Requiring significant force in the
+demonstration's window as well made the flag depend on how lightly the
+person touched: the bundled lock demonstration (cosine 1.0, a 2-3 N touch)
+was never flagged, and no forward trial ever searched, though every seeded
+fixture error (1.1-6.5 mm) exceeds the clearance.
 """
 
 from dataclasses import dataclass
@@ -47,8 +60,8 @@ def last_contact_index(force_E, threshold_n=None):
 class Alignment:
     """Result of the alignment check at contact onset.
 
-    needs_alignment: the motion kept its direction through the onset while
-    the force was significant (blocked by misalignment: spiral search);
+    needs_alignment: the motion kept its direction through the onset (in
+    execution, contact then means blocked by misalignment: spiral search);
     cosine: cosine of the mean motion directions before and after the onset;
     approach_axis_W: unit approach direction before onset, world frame;
     approach_axis_E: the same in the EE frame at onset.
@@ -73,7 +86,9 @@ def alignment_check(t, p_WE, R_WE, force_E, onset, window_s=0.1, cos_threshold=0
     The window before is [onset - window, onset]; the one after is
     [onset, onset + window]. If the EE barely moves after the onset its
     direction is undefined and the cosine is reported as 1 when the force
-    still points against the approach (the motion is blocked), else 0.
+    at onset points against the approach (the motion is blocked), else 0.
+    needs_alignment is cosine >= cos_threshold (see the module docstring
+    for why the force is not required again here).
     """
     threshold_n = FORCE_THRESHOLD_N if threshold_n is None else float(threshold_n)
     t = np.asarray(t, dtype=float)
@@ -91,9 +106,6 @@ def alignment_check(t, p_WE, R_WE, force_E, onset, window_s=0.1, cos_threshold=0
         R0 = np.asarray(R_WE[onset])
         f_W = R0 @ np.asarray(force_E[onset], dtype=float)
         cosine = 1.0 if f_W @ d_before < -0.5 * threshold_n else 0.0
-    # Significant force throughout the window after onset (not a touch and go).
-    f_after = _force_norm(np.asarray(force_E)[onset:onset + w])
-    significant = bool(np.median(f_after) >= threshold_n) if len(f_after) else False
     axis_E = np.asarray(R_WE[onset]).T @ d_before
-    return Alignment(needs_alignment=bool(cosine >= cos_threshold and significant),
+    return Alignment(needs_alignment=bool(cosine >= cos_threshold),
                      cosine=cosine, approach_axis_W=d_before, approach_axis_E=axis_E)
