@@ -180,9 +180,22 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     td.ik.SetPositions(td.ik.GetMyMutableContextFromRoot(context), station.q0)
     controller_context = controller.GetMyContextFromRoot(context)
     end_port = controller.GetOutputPort("end_reason")
+    mode_port = controller.GetOutputPort("mode")
+    # The paper's rule for the reverse skill of ours and of the twist baseline:
+    # the extraction must be done by the contact primitives, so the task's
+    # reverse check is taken when they hand over (release), not after the
+    # reverse DMP has moved on.
+    at_release = {}
+    judge_release = e.direction == "reverse" and e.method in ("ours", "dmp_twist_admittance")
+    after_contact = (SkillMode.RELEASED, SkillMode.REVERSE_DMP, SkillMode.DONE)
 
     def monitor(root_context):
         station.grasp.sync(root_context)
+        if (judge_release and not at_release
+                and mode_port.Eval(controller_context)[0] in after_contact):
+            at_release["ok"] = station.task.reverse_success(
+                station.plant, station.plant_context(root_context))
+            at_release["t"] = root_context.get_time()
         if end_port.Eval(controller_context)[0] != EndReason.NONE:
             return EventStatus.ReachedTermination(controller, "skill ended")
         return EventStatus.Succeeded()
@@ -207,7 +220,7 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     if html:
         from screwlfd_drake.station.replay import write_html_replay
         write_html_replay(meshcat, station.visualizer, html)
-    return _result(td, skill, context, wall)
+    return _result(td, skill, context, wall, at_release.get("ok") if judge_release else None)
 
 
 def collect_log(loggers, context):
@@ -243,7 +256,9 @@ def trial_result(e, skill, log, reason, success, duration_s, wall, state_ok=True
         wall_time_s=wall, log=log, mode_names=[m.name for m in SkillMode])
 
 
-def _result(td, skill, context, wall):
+def _result(td, skill, context, wall, released_out=None):
+    """released_out: for the reverse skill, whether the task's reverse check
+    held when the contact primitives handed over (None: judge the end state)."""
     e, station = td.experiment, td.station
     log = collect_log(td.loggers, context)
     reason = EndReason(int(td.controller.GetOutputPort("end_reason").Eval(
@@ -254,7 +269,8 @@ def _result(td, skill, context, wall):
         state_ok = task.forward_success(station.plant, plant_context)
         success = state_ok and reason == EndReason.COMPLETED
     else:
-        state_ok = task.reverse_success(station.plant, plant_context)
+        state_ok = (task.reverse_success(station.plant, plant_context) if released_out is None
+                    else bool(released_out))
         success = (state_ok and reason == EndReason.COMPLETED
                    and task.within_wrench_limits(log["wrench_E"]))
     return trial_result(e, skill, log, reason, success, context.get_time(), wall, state_ok)
