@@ -67,10 +67,11 @@ def check(result, unfinished):
         assert result.theta_reached[-1] > result.theta_demonstrated[-1]
 
 
-_SCREW_LOOP = ("the 6D admittance (paper's M, B, K) against the grasped screw on its rigid "
-               "thread oscillates (~80 Hz, growing) from the first tick, even with the "
-               "primitive standing still, and trips the wrench limit after ~0.05 s: the "
-               "same admittance / lagging joint control loop as peg forward")
+_SCREW_LOOP = ("the 6D admittance against the grasped screw on its rigid thread oscillates "
+               "from the first tick (paper's B: "
+               "~80 Hz, wrench limit at 0.05 s; the simulated station's B = 120: ~100 Hz, "
+               "at 0.08 s): the admittance / lagging joint control loop, closed here over a "
+               "bilateral constraint")
 
 
 @pytest.mark.slow
@@ -83,15 +84,14 @@ def test_screw_trial(direction, unfinished):
 
 _BATTERY_FORWARD = (
     "randomization seed 1 puts the bed 1.6 mm off across the cavity (0.5 mm side clearance): "
-    "the cell lands on the side wall's rim (lowest point 9.5 mm above the floor), slides and "
-    "tilts there (stalls at 8 deg), and the seat runs on in free air; the demonstrated approach "
-    "was not blocked, so no spiral search. With a small error (seeds 0, 7) the cell is in "
-    "(0.88 of its face inside) but the tilt never stalls: the load chatters between 6 and 19 "
-    "against the spring (the same admittance loop as peg forward)")
+    "the cell lands on the side wall's rim (lowest point 9.5 mm above the floor) and slides and "
+    "tilts there; the demonstrated approach was not blocked, so no spiral search. Complete: "
+    "the seat then runs 61 mm (6 demonstrated) and the skill ends with the cell outside; "
+    "unfinished (0.8): the wrench limit trips at contact (4.2 s, 21.7 N)")
 _BATTERY_REVERSE = (
     "the reversed tilt (cell up about its end at the spring) has no stop and is never "
-    "released (the spring keeps the load at ~2, threshold 0.1): it turns past 50 deg until "
-    "the wrench limit (38 s)")
+    "released (the spring keeps the load at ~2, threshold 0.1): it turns on (~5 rad) until "
+    "the wrench limit (33-41 s)")
 
 
 @pytest.mark.slow
