@@ -75,8 +75,9 @@ class SpiralSearch(LeafSystem):
     at search time t_k = k / rate_hz lies at radius radial_rate t_k and
     angle angular_rate t_k. Meanwhile `depth` is an integral force loop that
     keeps the axial push (-fz) at press_force_N. At every sample the push is
-    compared with termination_force_N: when it is below, the peg has started
-    to drop in, the spiral stops there and the next samples check it; found
+    compared with termination_force_N: when it is below after the push has
+    once reached it (a drop; while the press still builds up it says
+    nothing), the peg has started to drop in, the spiral stops there and the next samples check it; found
     once termination_stable_samples consecutive samples are below. A sample
     above it resumes the spiral where it stopped.
     `insertion_direction_W` None keeps the start orientation.
@@ -92,8 +93,9 @@ class SpiralSearch(LeafSystem):
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
         self._enable = self.DeclareVectorInputPort("enable", 1)
-        # [running, ticks since start, spiral samples placed, stable samples]
-        self._clock = self.DeclareDiscreteState(4)
+        # [running, ticks since start, spiral samples placed, stable samples,
+        #  pushed (the push has reached termination_force_N)]
+        self._clock = self.DeclareDiscreteState(5)
         # [R0 row-major (9), p0 (3), alignment rotation vector (3), alignment fraction]
         self._frame = self.DeclareDiscreteState(np.concatenate([pose_to_vector(RigidTransform()), np.zeros(4)]))
         self._offset = self.DeclareDiscreteState(3)
@@ -108,7 +110,7 @@ class SpiralSearch(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        running, ticks, placed, stable = context.get_discrete_state(self._clock).get_value()
+        running, ticks, placed, stable, pushed = context.get_discrete_state(self._clock).get_value()
         if self._enable.Eval(context)[0] < 0.5:
             if running:
                 state.get_mutable_vector(self._clock).SetAtIndex(0, 0.0)
@@ -129,8 +131,9 @@ class SpiralSearch(LeafSystem):
         rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
                    c.press_max_speed_m_s)
         depth += rate * self._dt
+        pushed = max(pushed, float(push >= c.termination_force_N))
         if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
-            stable = stable + 1 if push < c.termination_force_N else 0
+            stable = stable + 1 if pushed and push < c.termination_force_N else 0
             if stable >= c.termination_stable_samples:
                 state.get_mutable_vector(self._status).SetAtIndex(0, FOUND)
                 state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
@@ -144,7 +147,7 @@ class SpiralSearch(LeafSystem):
                     x, y = radius * math.cos(angle), radius * math.sin(angle)
                     placed += 1
         state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable])
+        state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable, pushed])
 
     def _begin(self, context, state):
         X = self._start.Eval(context)
@@ -152,7 +155,7 @@ class SpiralSearch(LeafSystem):
         rotvec = np.zeros(3) if self._direction is None else alignment_rotation(R, self._direction)
         state.get_mutable_vector(self._frame).SetFromVector(
             np.concatenate([pose_to_vector(X), rotvec, [0.0]]))
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, 0.0, 0.0, 0.0])
+        state.get_mutable_vector(self._clock).SetFromVector([1.0, 0.0, 0.0, 0.0, 0.0])
         state.get_mutable_vector(self._offset).SetZero()
         state.get_mutable_vector(self._status).SetAtIndex(0, SEARCHING)
         state.get_mutable_vector(self._done).SetAtIndex(0, 0.0)

@@ -76,15 +76,27 @@ def test_depth_loop_pushes_in_when_the_push_is_too_small():
     assert value(system, context, "offset_S")[2] == pytest.approx(rate * 0.2, rel=1e-9)
 
 
-def test_found_after_five_stable_samples_below_the_termination_force():
-    system, simulator, context = make(push_N=CONFIG.termination_force_N - 0.5)
-    # Samples at search times 0, 0.5, ..., 2.0 s; the fifth ends the search.
-    advance_ticks(simulator, 1000 + 2000)
+def test_found_after_five_stable_samples_below_the_termination_force_once_pushed():
+    system, simulator, context = make(push_N=CONFIG.press_force_N)
+    advance_ticks(simulator, 1000 + 1)  # the first sample, pushing: the spiral starts
+    system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -(CONFIG.termination_force_N - 0.5))))
+    placed = value(system, context, "offset_S")[:2].copy()
+    # The drop is seen at samples 0.5, 1.0, ..., 2.5 s; the fifth ends the search.
+    advance_ticks(simulator, 2499)
     assert value(system, context, "status") == SEARCHING
     advance_ticks(simulator, 1)
     assert value(system, context, "status") == FOUND
     assert value(system, context, "done") == 1.0
-    assert not value(system, context, "offset_S")[:2].any()  # never moved on
+    assert np.array_equal(value(system, context, "offset_S")[:2], placed)  # stopped there
+
+
+def test_a_push_still_building_up_is_not_a_drop():
+    # Below the termination force from the start (the press has not reached
+    # the surface yet): the spiral goes on instead of reporting found.
+    system, simulator, context = make(push_N=CONFIG.termination_force_N - 0.5)
+    advance_ticks(simulator, 1000 + 5000)
+    assert value(system, context, "status") == SEARCHING
+    assert np.linalg.norm(value(system, context, "offset_S")[:2]) > 0
 
 
 def test_exhausted_beyond_max_radius():
