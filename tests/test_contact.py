@@ -85,3 +85,17 @@ def test_stopped_with_the_force_along_the_approach_is_not_blocked():
     f[500:, 2] = -5.0  # the reading points along the approach: no obstacle ahead
     a = alignment_check(t, p, R, f, 500)
     assert not a.needs_alignment and a.cosine == 0.0
+
+
+def test_give_and_tremor_after_a_fast_approach_count_as_stopped():
+    # 1.5 mm in the window before, then 0.3 mm sideways (the hand yielding
+    # on the rim): stopped relative to the approach; the force opposes it.
+    t, p, R, f = straight_line(500, 300, [1, 0, 0], speed=0.015)
+    p[500:, 0] = np.minimum(p[500:, 0], 0.0003)
+    a = alignment_check(t, p, R, f, 500)
+    assert a.needs_alignment and a.cosine == 1.0
+    # The same sideways motion after a slow approach (0.4 mm) is a change of direction.
+    t, p, R, f = straight_line(500, 300, [1, 0, 0], speed=0.004)
+    p[500:, 0] = np.minimum(p[500:, 0], 0.0003)
+    a = alignment_check(t, p, R, f, 500)
+    assert not a.needs_alignment and abs(a.cosine) < 0.1

@@ -111,6 +111,18 @@ def test_bundled_demonstrations(name, seed):
     assert np.allclose(np.diff(demo.t), 1e-3, atol=1e-5)
 
 
+def test_bundled_peg_demonstration_learns_a_blocked_straight_insertion():
+    # The trials learn from seed 0: its touch is a blocked press on the rim
+    # (the alignment check flags it, so execution searches) and its
+    # insertion runs along the hole's axis.
+    from screwlfd_drake.learning.skill import learn
+    skill = learn(load_demonstration(DATA_DIR / "peg_0.npz"))
+    assert skill.needs_alignment
+    (insertion,) = skill.primitives
+    assert insertion.kind == "translation"
+    assert np.degrees(np.arccos(abs(insertion.s[2]))) < 3.0
+
+
 @pytest.mark.parametrize("args, message", [
     (["--unfinished", "1.5", "-o", "x.npz"], "--unfinished must be in (0, 1]"),
     (["-o", "x.txt"], "unknown demonstration format"),

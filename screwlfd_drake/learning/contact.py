@@ -28,6 +28,7 @@ import numpy as np
 from screwlfd_drake.errors import UserError
 
 FORCE_THRESHOLD_N = 2.5
+STOPPED_FRACTION = 0.25   # after-window motion below this share of the approach's: stopped
 
 
 def _force_norm(force_E):
@@ -99,7 +100,9 @@ def alignment_check(t, p_WE, R_WE, force_E, onset, window_s=0.1, cos_threshold=0
     if n_before < min_motion_m:  # no approach motion: use the longer history
         d_before, n_before = _window_direction(p, 0, onset)
     d_after, n_after = _window_direction(p, onset, onset + w)
-    if n_after >= min_motion_m:
+    # Stopped relative to the approach: at a rim the remaining motion is the
+    # hand's give and tremor, whose direction says nothing.
+    if n_after >= max(min_motion_m, STOPPED_FRACTION * n_before):
         cosine = float(d_before @ d_after)
     else:
         # Blocked outright: motion stops while the force opposes the approach.

@@ -71,16 +71,23 @@ def _touch_and_slide(rng, tip, height, offset_axis, press_N):
 def peg_script(task, rng):
     from screwlfd_drake.tasks.peg import DEPTH, TIP_IN_P
     tip = TIP_IN_P
-    # The peg lands on the rim, 3-4 mm beside the hole, then slides in.
-    miss = rng.choice([-1.0, 1.0]) * rng.uniform(0.003, 0.004)
-    axis = rng.integers(2)
-    x, y = (miss, 0.0) if axis == 0 else (0.0, miss)
+    # A person lines the peg up over the hole by eye and ends 1.3-1.7 mm off
+    # along one side (the other within the 0.5 mm clearance): the peg's
+    # rounded edge lands on the rim's corner with a mostly axial reaction,
+    # so the slow touch reads a clear press before the corner guides it.
+    off = rng.choice([-1.0, 1.0]) * rng.uniform(0.0013, 0.0017)
+    side = rng.uniform(-0.0003, 0.0003)
+    x, y = (off, side) if rng.integers(2) == 0 else (side, off)
     height = rng.uniform(0.006, 0.010)
-    lean = -np.sign(miss) * 0.0006     # leaning lightly on the wall it slid in over
-    lx, ly = (lean, 0.0) if axis == 0 else (0.0, lean)
+    speed = rng.uniform(0.008, 0.012)
     return (_approach(rng, tip, x, y, height)
-            + _touch_and_slide(rng, tip, height, axis, press_N=rng.uniform(3.5, 5.0))
-            + [Phase("insert", rng.uniform(1.8, 2.6), lambda A: X_OE_tip(tip, lx, ly, -DEPTH + 0.0005),
+            + [Phase("touch", (height + 0.005) / speed,
+                     lambda A: RigidTransform(A.rotation(), A.translation() - [0, 0, height + 0.005]),
+                     until_contact_N=CONTACT_N),
+               # A reaction time pressing on the rim: the move is blocked.
+               Phase("feel", rng.uniform(0.25, 0.4), press_N=rng.uniform(3.0, 4.0)),
+               # Straight in: the corner and the hand's give centre the peg.
+               Phase("insert", rng.uniform(2.0, 2.8), lambda A: X_OE_tip(tip, 0.0, 0.0, -DEPTH + 0.0005),
                      skew=rng.uniform(0.7, 1.3)),
                Phase("press", rng.uniform(0.6, 0.9), press_N=rng.uniform(5.0, 7.0)),
                Phase("relax", rng.uniform(0.3, 0.5),
