@@ -61,6 +61,22 @@ def test_screw_trial_starts_grasped_and_turns_at_once(screw_skill, direction):
     assert td.controller.GetOutputPort("mode").Eval(controller_context)[0] == SkillMode.PRIMITIVE
 
 
+def test_screw_turns_in_its_thread_without_tripping_the_limits(screw_skill):
+    # A rigid thread closes the admittance loop over a rigid constraint (it
+    # tripped within 0.08 s); the thread's play (ThreadCompliance) is what
+    # lets the grasped screw turn.
+    td = build_diagram(experiment("screw", "forward"), screw_skill)
+    simulator = make_simulator(td.diagram, td.station)
+    context = simulator.get_mutable_context()
+    td.ik.SetPositions(td.ik.GetMyMutableContextFromRoot(context), td.station.q0)
+    simulator.AdvanceTo(0.3)
+    controller_context = td.controller.GetMyContextFromRoot(context)
+    assert td.controller.GetOutputPort("mode").Eval(controller_context)[0] == SkillMode.PRIMITIVE
+    assert td.controller.GetOutputPort("theta").Eval(controller_context)[0] > 0.05
+    wrench = td.loggers["wrench_E"].FindLog(context).data()
+    assert np.max(np.linalg.norm(wrench[3:], axis=0)) < 5.0
+
+
 def check(result, unfinished):
     assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
     if unfinished < 1.0:

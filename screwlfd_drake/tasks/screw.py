@@ -16,7 +16,8 @@ tightening stop; reverse, backed out to the final thread.
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.fixtures.screw import ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, add_screw_fixture
+from screwlfd_drake.fixtures.screw import (ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, ThreadCompliance,
+                                           add_screw_fixture)
 from screwlfd_drake.tasks.base import Task, X_E_down
 
 E_ABOVE_S = 0.007            # E on the axis, fingertips 2 mm above the underside
@@ -49,7 +50,14 @@ class ScrewTask(Task):
 
     def add_to_plant(self, plant, X_WO, props=None):
         self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining,
-                                         ENGAGED_TURNS)
+                                         ENGAGED_TURNS, compliance=ThreadCompliance())
+
+    def add_systems(self, builder, plant):
+        """Holds the thread's play springs (fixtures/screw.ThreadCompliance) at rest."""
+        from pydrake.systems.primitives import ConstantVectorSource
+        port = plant.get_desired_state_input_port(self.fixture.model)
+        rest = builder.AddNamedSystem("thread_play_rest", ConstantVectorSource(np.zeros(port.size())))
+        builder.Connect(rest.get_output_port(), port)
 
     def held_bodies(self, plant):
         return [plant.GetBodyByName("screw")]
