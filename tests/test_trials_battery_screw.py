@@ -83,19 +83,34 @@ def check(result, unfinished):
         assert result.theta_reached[-1] > result.theta_demonstrated[-1]
 
 
-_SCREW_LOOP = ("the 6D admittance against the grasped screw on its rigid thread oscillates "
-               "from the first tick (paper's B: "
-               "~80 Hz, wrench limit at 0.05 s; the simulated station's B = 120: ~100 Hz, "
-               "at 0.08 s): the admittance / lagging joint control loop, closed here over a "
-               "bilateral constraint")
+def turned(result):
+    """The screw's accumulated progress: theta restarts at every regrasp, so
+    sum each grasped segment's peak."""
+    log = result.log
+    grasped = log["mode"] == SkillMode.PRIMITIVE
+    starts = np.flatnonzero(grasped & ~np.r_[False, grasped[:-1]])
+    ends = np.flatnonzero(grasped & ~np.r_[grasped[1:], False])
+    return sum(float(np.max(np.abs(log["theta"][a:b + 1]))) for a, b in zip(starts, ends))
+
+
+def check_screw(result, unfinished):
+    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
+    if unfinished < 1.0:
+        assert turned(result) > result.theta_demonstrated[0]
+
+
+_SCREW_REVERSE = (
+    "backs out to the final thread (4.0 turns, 16 regrasps, 154 s, forces under 1 N) but ends "
+    "STALLED, not released: the fixture's loose end is a hard joint limit and the thread keeps "
+    "the screw upright there, so the release probe never reads a free screw")
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=_SCREW_LOOP)
-@pytest.mark.parametrize("direction", ["forward", "reverse"])
+@pytest.mark.parametrize("direction", [
+    "forward", pytest.param("reverse", marks=pytest.mark.xfail(strict=True, reason=_SCREW_REVERSE))])
 @pytest.mark.parametrize("unfinished", [1.0, 0.6])
 def test_screw_trial(direction, unfinished):
-    check(run_trial(experiment("screw", direction, unfinished)), unfinished)
+    check_screw(run_trial(experiment("screw", direction, unfinished)), unfinished)
 
 
 _BATTERY_FORWARD = (
