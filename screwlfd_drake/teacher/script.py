@@ -77,7 +77,12 @@ def peg_script(task, rng):
     # so the slow touch reads a clear press before the corner guides it.
     off = rng.choice([-1.0, 1.0]) * rng.uniform(0.0013, 0.0017)
     side = rng.uniform(-0.0003, 0.0003)
-    x, y = (off, side) if rng.integers(2) == 0 else (side, off)
+    along_x = rng.integers(2) == 0
+    x, y = (off, side) if along_x else (side, off)
+    # Pushing it home, the person leans it on the wall it entered by, as one
+    # keeps a loose peg from rattling: the wall contact stays above 2.5 N.
+    lean = np.sign(off) * 0.0006
+    lx, ly = (lean, 0.0) if along_x else (0.0, lean)
     height = rng.uniform(0.006, 0.010)
     speed = rng.uniform(0.008, 0.012)
     return (_approach(rng, tip, x, y, height)
@@ -86,8 +91,8 @@ def peg_script(task, rng):
                      until_contact_N=CONTACT_N),
                # A reaction time pressing on the rim: the move is blocked.
                Phase("feel", rng.uniform(0.25, 0.4), press_N=rng.uniform(3.0, 4.0)),
-               # Straight in: the corner and the hand's give centre the peg.
-               Phase("insert", rng.uniform(2.0, 2.8), lambda A: X_OE_tip(tip, 0.0, 0.0, -DEPTH + 0.0005),
+               # Straight in: the corner and the hand's give guide the peg.
+               Phase("insert", rng.uniform(2.0, 2.8), lambda A: X_OE_tip(tip, lx, ly, -DEPTH + 0.0005),
                      skew=rng.uniform(0.7, 1.3)),
                Phase("press", rng.uniform(0.6, 0.9), press_N=rng.uniform(5.0, 7.0)),
                Phase("relax", rng.uniform(0.3, 0.5),
