@@ -100,7 +100,7 @@ def check_screw(result, unfinished):
 
 
 _SCREW_REVERSE = (
-    "backs out to the final thread (4.0 turns, 16 regrasps, 154 s, forces under 1 N) but ends "
+    "backs out to the final thread (4.0 turns, 16 regrasps, ~152 s) but ends "
     "STALLED, not released: the fixture's loose end is a hard joint limit and the thread keeps "
     "the screw upright there, so the release probe never reads a free screw")
 
