@@ -114,11 +114,11 @@ def test_screw_trial(direction, unfinished):
 
 
 _BATTERY_FORWARD = (
-    "randomization seed 1 puts the bed 1.6 mm off across the cavity (0.5 mm side clearance): "
-    "the cell lands on the side wall's rim (lowest point 9.5 mm above the floor) and slides and "
-    "tilts there; the demonstrated approach was not blocked, so no spiral search. Complete: "
-    "the seat then runs 61 mm (6 demonstrated) and the skill ends with the cell outside; "
-    "unfinished (0.8): the wrench limit trips at contact (4.2 s, 21.7 N)")
+    "randomization seed 1 puts the bed 1.6 mm off across the cavity (0.5 mm side clearance), "
+    "so the cell comes down on the side wall's rim; the skill now learns needs_alignment, and "
+    "the trial trips the wrench limit right at contact (4.2 s, complete and unfinished). "
+    "Before that alignment check (0d3d643..63a4f62) the cell slid and tilted on the rim and "
+    "the seat ran 61 mm in free air")
 _BATTERY_REVERSE = (
     "the reversed tilt (cell up about its end at the spring) has no stop and is never "
     "released (the spring keeps the load at ~2, threshold 0.1): it turns on (~5 rad) until "
