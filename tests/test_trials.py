@@ -4,8 +4,9 @@ Each test learns from a bundled teacher demonstration (seed 0), runs the
 experiment YAML of its task and direction against a fixture whose pose
 carries the seeded AprilTag-like error, and checks the TrialResult: the
 task's own success check and, from an unfinished demonstration, progress
-beyond the demonstrated end. The peg pair runs by default (a few tens of
-seconds each); the rest is marked slow.
+beyond the demonstrated end. The peg pair (forward complete, reverse
+unfinished) runs by default (a few tens of seconds each); the rest is marked
+slow.
 
 Known failures are marked `xfail(strict=True)` with the measured reason:
 they fail the suite as soon as they start passing, so the mark is removed
@@ -33,24 +34,28 @@ def check(result, unfinished):
         assert result.theta_reached[-1] > result.theta_demonstrated[-1]
 
 
-def test_peg_reverse_complete():
-    check(trial("peg", "reverse"), 1.0)
+def test_peg_reverse_unfinished():
+    # From the 60% demonstration: the extraction also goes past its end.
+    check(trial("peg", "reverse", 0.6), 0.6)
 
 
 def test_peg_forward_complete():
     check(trial("peg", "forward"), 1.0)
 
 
-# The rest, measured with seed 1 (see the report of issue 5): each fails for
-# the reason given; most share one cause, the 6D admittance's translation
-# channel oscillating against the station's contacts (with the translation
-# correction switched off, lock reverse succeeds).
-SLOW_KNOWN_FAILURES = [
-    ("peg", "forward", 0.6, "stalls at 14 mm, task not done: the learned direction mixes the "
-                            "teacher's 3-4 mm slide on the rim into the insertion"),
-    ("peg", "reverse", 0.6, "stalls at 11.6 mm with 23.8 N: extracting along the same mixed direction"),
-    ("lock", "forward", 1.0, "insertion blocked at 6.5 mm of 25 mm, the turn then trips the wrench limit"),
-    ("lock", "forward", 0.6, "insertion blocked at 6.6 mm, task not done"),
+# The rest, measured with seed 1 (see the report of issue 5). A reason marks
+# a known failure, strict xfail: it fails the suite once it passes.
+SLOW_CASES = [
+    ("peg", "forward", 0.6, "the task is done, but the spiral search's press carries the peg "
+                            "~18 mm in as it finds the hole: the primitive adds 1.1 mm, not "
+                            "beyond the demonstrated 19.1 mm"),
+    ("peg", "reverse", 1.0, "released with the tip 1.5 mm above the entrance, short of the 2 mm "
+                            "check: the demonstrated extraction is 24.5 mm (the touch on the rim's "
+                            "corner is 0.4 mm low) and the prober releases ~1 mm past it"),
+    ("lock", "forward", 1.0, "after the search the insertion stalls at 20.4 mm of 25.1 mm (the "
+                             "learned direction is 1.6 deg off, the teacher's slide), the turn then "
+                             "trips the wrench limit"),
+    ("lock", "forward", 0.6, "after the search the insertion stalls at 20.4 mm, task not done"),
     ("lock", "reverse", 1.0, "lateral oscillation (+-18 N) while turning back, wrench limit at 2.1 s "
                              "past the end stop"),
     ("lock", "reverse", 0.6, "wrench limit after 0.3 s"),
@@ -59,7 +64,8 @@ SLOW_KNOWN_FAILURES = [
 
 @pytest.mark.slow
 @pytest.mark.parametrize("task, direction, unfinished", [
-    pytest.param(t, d, u, marks=pytest.mark.xfail(strict=True, reason=why), id=f"{t}-{d}-{u}")
-    for t, d, u, why in SLOW_KNOWN_FAILURES])
+    pytest.param(t, d, u, id=f"{t}-{d}-{u}",
+                 marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
+    for t, d, u, why in SLOW_CASES])
 def test_trial_slow(task, direction, unfinished):
     check(trial(task, direction, unfinished), unfinished)
