@@ -234,14 +234,22 @@ def collect_log(loggers, context):
             "mode": data["mode"][0].astype(int), "primitive_index": data["primitive_index"][0]}
 
 
+def _progress_reached(log, k):
+    """How far primitive k went: its largest |theta|, summed over the grasps
+    when regrasps split it (theta restarts at each regrasp)."""
+    in_k = (log["mode"] == SkillMode.PRIMITIVE) & (log["primitive_index"] == k)
+    if not in_k.any():
+        return 0.0
+    # Runs of consecutive samples in primitive k; a regrasp ends a run.
+    starts = np.flatnonzero(in_k & ~np.concatenate([[False], in_k[:-1]]))
+    ends = np.flatnonzero(in_k & ~np.concatenate([in_k[1:], [False]])) + 1
+    return float(sum(np.max(np.abs(log["theta"][a:b])) for a, b in zip(starts, ends)))
+
+
 def trial_result(e, skill, log, reason, success, duration_s, wall, state_ok=True):
     """A TrialResult from a trial's log and outcome."""
     primitives = skill.primitives if e.direction == "forward" else skill.reverse_primitives()
-    reached = []
-    in_primitive = log["mode"] == SkillMode.PRIMITIVE
-    for k in range(len(primitives)):
-        mask = in_primitive & (log["primitive_index"] == k)
-        reached.append(float(np.max(np.abs(log["theta"][mask]))) if mask.any() else 0.0)
+    reached = [_progress_reached(log, k) for k in range(len(primitives))]
     wrench = log["wrench_E"]
     n = len(log["t"])
     return TrialResult(

@@ -41,3 +41,15 @@ def test_bad_sweeps_name_the_field(changes, message):
     sweep = TrialSweep(tasks=["peg"], **changes) if "tasks" not in changes else TrialSweep(**changes)
     with pytest.raises(UserError, match=message):
         check(sweep, "sweep.yaml")
+
+
+def test_progress_reached_adds_up_the_grasps_of_a_regrasped_primitive():
+    import numpy as np
+    from screwlfd_drake.experiment import _progress_reached
+    from screwlfd_drake.systems.modes import SkillMode
+    P, O = int(SkillMode.PRIMITIVE), int(SkillMode.REGRASP_OPEN)
+    mode = np.array([P, P, P, O, O, P, P, P])
+    theta = np.array([0.0, 0.8, 1.5, 1.5, 0.0, 0.1, 0.9, 1.4])
+    log = {"mode": mode, "primitive_index": np.zeros(8), "theta": theta}
+    assert abs(_progress_reached(log, 0) - 2.9) < 1e-12
+    assert _progress_reached(log, 1) == 0.0
