@@ -64,7 +64,7 @@ def learn_experiment_skill(e: Experiment):
     from screwlfd_drake.learning.skill import learn
     from screwlfd_drake.tasks import make_task
     skill, trace = learn(load_experiment_demonstration(e), return_trace=True)
-    if getattr(make_task(e.task), "starts_in_contact", False):
+    if make_task(e.task).starts_in_contact:
         # The trial starts where the demonstration's contact phase starts (the
         # screw pre-inserted and grasped): no free-space motion, no approach
         # to check, as the paper runs it ("execution begins directly in the

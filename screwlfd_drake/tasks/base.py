@@ -41,6 +41,9 @@ class Task:
     pose_error = PoseError()
     # E above the fixture's entrance when a forward run starts, in O.
     approach_height = 0.12
+    # Trials of a task whose skill starts in contact (the screw: already
+    # threaded) run no free-space DMP and no alignment search.
+    starts_in_contact = False
 
     def default_object_pose(self) -> RigidTransform:
         return RigidTransform([0.5, 0.0, 0.1])
