@@ -69,6 +69,10 @@ def run(args):
     dot_path, image = render(build_diagram(experiments["forward"], skill)
                              .diagram.GetGraphvizString(max_depth=1), out / "diagram_forward.svg")
 
+    if not args.no_html and not _meshcat_allowed():
+        _say("      (DRAKE_ALLOW_NETWORK forbids Meshcat: no replays; allow it with "
+             "DRAKE_ALLOW_NETWORK=meshcat)")
+        args.no_html = True
     results = {}
     for step, direction in ((3, "forward"), (4, "reverse")):
         _say(f"[{step}/4] simulating the {direction} skill")
@@ -84,6 +88,13 @@ def run(args):
     (out / "report.md").write_text(report)
     _say(f"done in {wall:.0f} s: {out}/report.md")
     return 0 if all(r.success for r in results.values()) else 1
+
+
+def _meshcat_allowed():
+    """Drake refuses to start Meshcat unless DRAKE_ALLOW_NETWORK is unset or names it."""
+    import os
+    allowed = os.environ.get("DRAKE_ALLOW_NETWORK")
+    return allowed is None or "meshcat" in allowed.split(":")
 
 
 def _report(args, demo_path, skill, results, diagram_file, wall):
