@@ -78,6 +78,13 @@ def check_tree(tree, schema, where, label):
         raise UserError(f"{label}: {e}") from None
 
 
+def overlay(config, tree, where, label):
+    """`config` (a dataclass instance) with the fields of a parsed YAML tree laid
+    over it; UserError `label: where.field: ...` if the tree does not fit."""
+    check_tree(tree, type(config), where, label)
+    return yaml_load_typed(schema=type(config), data=yaml.safe_dump(tree), defaults=config)
+
+
 def load_yaml_config(schema, path=None, *, text=None):
     """An instance of dataclass `schema` from a YAML file (or text); UserError on bad input."""
     label = str(path) if path is not None else "<yaml>"

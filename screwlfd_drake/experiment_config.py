@@ -129,34 +129,23 @@ SIMULATED_STATION_ADJUSTMENTS = {"admittance_6d": {"B_diag": [120.0, 120.0, 120.
 def controller_config(e: Experiment, label="experiment", simulated=True):
     """The task's ControllerConfig, adjusted for the simulated station (if
     `simulated`), with the experiment's `controller` overrides on top."""
-    import yaml
-    from pydrake.common.yaml import yaml_load_typed
-    from screwlfd_drake.config_io import check_tree
-    from screwlfd_drake.controller_config import ControllerConfig, controller_config_for_task
+    from screwlfd_drake.config_io import overlay
+    from screwlfd_drake.controller_config import controller_config_for_task
 
     config = controller_config_for_task(e.task)
     config.supervisor.timeout_s = e.simulation.duration_s
-    layers = ([SIMULATED_STATION_ADJUSTMENTS] if simulated else []) + (
-        [e.controller] if e.controller else [])
-    for layer in layers:
-        check_tree(layer, ControllerConfig, "controller", label)
-        config = yaml_load_typed(schema=ControllerConfig, data=yaml.safe_dump(layer),
-                                 defaults=config)
+    for layer in ([SIMULATED_STATION_ADJUSTMENTS] if simulated else []) + [e.controller]:
+        if layer:
+            config = overlay(config, layer, "controller", label)
     return config
 
 
 def station_config(e: Experiment, label="experiment"):
     """The simulated station's StationConfig with the experiment's `station` overrides."""
-    import yaml
-    from pydrake.common.yaml import yaml_load_typed
-    from screwlfd_drake.config_io import check_tree
+    from screwlfd_drake.config_io import overlay
     from screwlfd_drake.station.config import StationConfig
 
-    if not e.station:
-        return StationConfig()
-    check_tree(e.station, StationConfig, "station", label)
-    return yaml_load_typed(schema=StationConfig, data=yaml.safe_dump(e.station),
-                           defaults=StationConfig())
+    return overlay(StationConfig(), e.station, "station", label) if e.station else StationConfig()
 
 
 def load_experiment(path) -> Experiment:
