@@ -1,4 +1,4 @@
-"""Full trials on the simulated station: learned skills, forward and reverse.
+"""Full peg trials on the simulated station: learned skills, forward and reverse.
 
 Each test learns from a bundled teacher demonstration (seed 0), runs the
 experiment YAML of its task and direction against a fixture whose pose
@@ -16,22 +16,11 @@ with the fix (issue 5).
 import pytest
 
 from screwlfd_drake.experiment import run_trial
-from screwlfd_drake.experiment_config import load_experiment
-from screwlfd_drake.paths import EXPERIMENTS_DIR
+from tests.trial_helpers import check, experiment
 
 
 def trial(task, direction, unfinished=1.0, seed=1):
-    e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
-    e.demonstration.unfinished = unfinished
-    e.randomization_seed = seed
-    return run_trial(e)
-
-
-def check(result, unfinished):
-    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
-    if unfinished < 1.0:
-        # From an unfinished demonstration the skill goes past its end.
-        assert result.theta_reached[-1] > result.theta_demonstrated[-1]
+    return run_trial(experiment(task, direction, unfinished, seed))
 
 
 def test_peg_reverse_unfinished():
@@ -52,13 +41,6 @@ SLOW_CASES = [
     ("peg", "reverse", 1.0, "released with the tip 1.5 mm above the entrance, short of the 2 mm "
                             "check: the demonstrated extraction is 24.5 mm (the touch on the rim's "
                             "corner is 0.4 mm low) and the prober releases ~1 mm past it"),
-    ("lock", "forward", 1.0, "after the search the insertion stalls at 20.4 mm of 25.1 mm (the "
-                             "learned direction is 1.6 deg off, the teacher's slide), the turn then "
-                             "trips the wrench limit"),
-    ("lock", "forward", 0.6, "after the search the insertion stalls at 20.4 mm, task not done"),
-    ("lock", "reverse", 1.0, "lateral oscillation (+-18 N) while turning back, wrench limit at 2.1 s "
-                             "past the end stop"),
-    ("lock", "reverse", 0.6, "wrench limit after 0.3 s"),
 ]
 
 

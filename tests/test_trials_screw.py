@@ -1,4 +1,4 @@
-"""Battery and screw trials on the simulated station, forward and reverse.
+"""Screw trials on the simulated station, forward and reverse.
 
 Fast: what a screw trial needs before it moves (the skill starts in the
 contact phase, the station starts grasping the threaded screw). Slow: the
@@ -14,17 +14,9 @@ import numpy as np
 import pytest
 
 from screwlfd_drake.experiment import build_diagram, learn_experiment_skill, run_trial
-from screwlfd_drake.experiment_config import load_experiment
-from screwlfd_drake.paths import EXPERIMENTS_DIR
 from screwlfd_drake.station.sim_station import make_simulator
 from screwlfd_drake.systems.modes import SkillMode
-
-
-def experiment(task, direction, unfinished=1.0, seed=1):
-    e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
-    e.demonstration.unfinished = unfinished
-    e.randomization_seed = seed
-    return e
+from tests.trial_helpers import experiment
 
 
 @pytest.fixture(scope="module")
@@ -77,12 +69,6 @@ def test_screw_turns_in_its_thread_without_tripping_the_limits(screw_skill):
     assert np.max(np.linalg.norm(wrench[3:], axis=0)) < 5.0
 
 
-def check(result, unfinished):
-    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
-    if unfinished < 1.0:
-        assert result.theta_reached[-1] > result.theta_demonstrated[-1]
-
-
 def turned(result):
     """The screw's accumulated progress: theta restarts at every regrasp, so
     sum each grasped segment's peak."""
@@ -111,24 +97,3 @@ _SCREW_REVERSE = (
 @pytest.mark.parametrize("unfinished", [1.0, 0.6])
 def test_screw_trial(direction, unfinished):
     check_screw(run_trial(experiment("screw", direction, unfinished)), unfinished)
-
-
-_BATTERY_FORWARD = (
-    "randomization seed 1 puts the bed 1.6 mm off across the cavity (0.5 mm side clearance), "
-    "so the cell comes down on the side wall's rim; the skill now learns needs_alignment, and "
-    "the trial trips the wrench limit right at contact (4.2 s, complete and unfinished). "
-    "Before that alignment check (0d3d643..63a4f62) the cell slid and tilted on the rim and "
-    "the seat ran 61 mm in free air")
-_BATTERY_REVERSE = (
-    "the reversed tilt (cell up about its end at the spring) has no stop and is never "
-    "released (the spring keeps the load at ~2, threshold 0.1): it turns on (~5 rad) until "
-    "the wrench limit (33-41 s)")
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("direction", [
-    pytest.param("forward", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_FORWARD)),
-    pytest.param("reverse", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_REVERSE))])
-@pytest.mark.parametrize("unfinished", [1.0, 0.8])  # 0.8 keeps part of the seating move
-def test_battery_trial(direction, unfinished):
-    check(run_trial(experiment("battery", direction, unfinished)), unfinished)

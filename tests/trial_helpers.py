@@ -1,0 +1,20 @@
+"""Shared by the full-trial tests: an experiment of a task and direction, and the checks."""
+
+from screwlfd_drake.experiment_config import load_experiment
+from screwlfd_drake.paths import EXPERIMENTS_DIR
+
+
+def experiment(task, direction, unfinished=1.0, seed=1):
+    """The bundled experiment YAML of the task and direction, demonstration cut and seed set."""
+    e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
+    e.demonstration.unfinished = unfinished
+    e.randomization_seed = seed
+    return e
+
+
+def check(result, unfinished):
+    """The task's own success check; from an unfinished demonstration also progress past its end."""
+    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
+    if unfinished < 1.0:
+        assert result.theta_reached[-1] > result.theta_demonstrated[-1]
+
