@@ -44,7 +44,8 @@ def bundled_demonstration_path(task, seed):
 
 def load_experiment_demonstration(e: Experiment):
     """The experiment's demonstration, truncated to its `unfinished` fraction."""
-    from screwlfd_drake.demonstration import load_demonstration, truncate
+    from screwlfd_drake.demonstration import load_demonstration
+    from screwlfd_drake.demonstration_editing import truncate
     src = e.demonstration
     path = resolve(e, src.file) if src.file else bundled_demonstration_path(e.task, src.teacher_seed)
     demo = load_demonstration(path)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from screwlfd_drake import geometry
-from screwlfd_drake.demonstration import stitch_regrasps
+from screwlfd_drake.demonstration_editing import stitch_regrasps
 from screwlfd_drake.teacher_screw import SNUG_DEG, TURN_DEG, demonstrate_screw, plan
 
 

@@ -75,7 +75,7 @@ def run(args):
     for target in [p for _, p in jobs] + ([Path(args.html)] if args.html else []):
         if not target.resolve().parent.is_dir():
             raise UserError(f"cannot write {target}: no directory {target.parent}")
-    from screwlfd_drake.demonstration import truncate
+    from screwlfd_drake.demonstration_editing import truncate
     from screwlfd_drake.fixtures.demo_recorder import save_bundled
     for seed, path in jobs:
         demo, success, summary = TEACHERS[args.task](

@@ -143,7 +143,7 @@ def _output_dir(path):
 
 
 def run(args):
-    from screwlfd_drake.demonstration import atomic_write
+    from screwlfd_drake.atomic_write import atomic_write
 
     kind, sweep = load_sweep(args.sweep)
     out = _output_dir(args.output)  # checked before the sweep runs, created after

@@ -38,7 +38,8 @@ def method(name):
 
 
 def run(args):
-    from screwlfd_drake.demonstration import atomic_write, load_demonstration
+    from screwlfd_drake.atomic_write import atomic_write
+    from screwlfd_drake.demonstration import load_demonstration
     from screwlfd_drake.metrics import score_segmentation
 
     demo = load_demonstration(args.demo)

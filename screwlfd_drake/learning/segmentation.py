@@ -435,7 +435,7 @@ def segment_demonstration(demo, config=None, smoothed_poses=None, segmenter=None
     function like `segment` (R, p, config, rate_hz=, smoothed=True) -> pose
     ranges, applied to each grasped interval instead of ours (the baselines).
     """
-    from screwlfd_drake.demonstration import contact_phase
+    from screwlfd_drake.demonstration_editing import contact_phase
     from screwlfd_drake.learning.smoothing import smooth_pieces
 
     config = config or LearningConfig()

@@ -21,8 +21,9 @@ import numpy as np
 import yaml
 
 from screwlfd_drake import __version__, geometry
-from screwlfd_drake.demonstration import (Demonstration, atomic_write, contact_phase,
-                                          resample, stitch_regrasps)
+from screwlfd_drake.atomic_write import atomic_write
+from screwlfd_drake.demonstration import Demonstration
+from screwlfd_drake.demonstration_editing import contact_phase, resample, stitch_regrasps
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
 from screwlfd_drake.learning.contact import alignment_check
@@ -203,7 +204,7 @@ class LearningTrace:
     p: np.ndarray
     contact: tuple                   # (onset, end) sample indices
     segments: list                   # [(start, end)] contact segments, demo indices
-    stitched: object = None          # demonstration.Stitched when regrasps were chained
+    stitched: object = None          # demonstration_editing.Stitched when regrasps were chained
     timings: dict = field(default_factory=dict)
 
 

@@ -13,7 +13,7 @@ def make_meshcat():
 
 def write_html_replay(meshcat, visualizer, path):
     """Publishes the visualizer's recording and writes Meshcat's static HTML, atomically."""
-    from screwlfd_drake.demonstration import atomic_write
+    from screwlfd_drake.atomic_write import atomic_write
     visualizer.StopRecording()
     visualizer.PublishRecording()
     html = meshcat.StaticHtml()

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from screwlfd_drake.demonstration import from_poses, truncate
+from screwlfd_drake.demonstration import from_poses
+from screwlfd_drake.demonstration_editing import truncate
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.station.panda import make_control_plant
 from screwlfd_drake.tasks import make_task
