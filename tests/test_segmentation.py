@@ -3,6 +3,7 @@
 import numpy as np
 
 from screwlfd_drake.demonstration import validate
+from screwlfd_drake.learning import direction_features as df
 from screwlfd_drake.learning import segmentation as sg
 from screwlfd_drake.learning.config import SegmentationConfig
 from screwlfd_drake.learning.smoothing import integrate_twists
@@ -25,7 +26,7 @@ def poses(xi):
 
 
 def features(xi):
-    return sg.direction_features(xi, CFG, RATE)
+    return df.direction_features(xi, CFG, RATE)
 
 
 # 1. direction-only features --------------------------------------------------
@@ -47,10 +48,10 @@ def test_block_pca_sign_follows_the_net_motion():
     # Back and forth along x, more forth than back: the axis is x, signed +x.
     xi = steps((TRANS, 0.02, 200), (-TRANS, 0.02, 100))
     F = features(xi)
-    d = sg.range_directions(F, 0, 300, np.deg2rad(0.2), 2e-4)
+    d = df.range_directions(F, 0, 300, np.deg2rad(0.2), 2e-4)
     np.testing.assert_allclose(d.v, [1, 0, 0], atol=1e-12)
     assert not d.w.any()
-    d = sg.range_directions(F, 100, 300, np.deg2rad(0.2), 2e-4)  # net zero: directionless
+    d = df.range_directions(F, 100, 300, np.deg2rad(0.2), 2e-4)  # net zero: directionless
     assert d.directionless
 
 
@@ -81,8 +82,8 @@ def test_a_one_block_fluctuation_is_absorbed_by_the_look_ahead():
 def test_refinement_cost_argmin_and_ties_go_late():
     xi = steps((ROT, 0.5, 100), (TRANS, 0.02, 200))
     F = features(xi)
-    before = sg.range_directions(F, 0, 100, 1e-6, 1e-6)
-    after = sg.range_directions(F, 100, 300, 1e-6, 1e-6)
+    before = df.range_directions(F, 0, 100, 1e-6, 1e-6)
+    after = df.range_directions(F, 100, 300, 1e-6, 1e-6)
     assert sg.refine_in_block(F, 0, 300, before, after, CFG) == 100
     # A dwell (directionless) between the two: the boundary is where the new motion starts.
     xi = steps((ROT, 0.5, 50), (TRANS, 0.0, 150), (TRANS, 0.02, 100))
@@ -103,7 +104,7 @@ def test_a_young_segment_only_grows():
 # 5. global geometric refinement with hysteresis ---------------------------------
 
 def dirs(w, v, rot, trans):
-    return sg.Directions(np.asarray(w, float), np.asarray(v, float), rot, trans)
+    return df.Directions(np.asarray(w, float), np.asarray(v, float), rot, trans)
 
 
 def test_segment_similarity_hysteresis():

@@ -75,7 +75,8 @@ def change_points(X, penalty, max_change_points):
 
 def frame_descriptors(R, p, idx, rate_hz, config=None):
     """(frames - 1, 6): mean direction features of the steps between frame poses idx."""
-    from screwlfd_drake.learning.segmentation import SegmentationConfig, direction_features
+    from screwlfd_drake.learning.config import SegmentationConfig
+    from screwlfd_drake.learning.direction_features import direction_features
 
     seg_cfg = config if isinstance(config, SegmentationConfig) else (
         config.segmentation if config is not None else None)
