@@ -28,30 +28,17 @@ from scipy.signal import butter, sosfiltfilt
 
 from screwlfd_drake import geometry
 from screwlfd_drake.demonstration import Demonstration, validate
+from screwlfd_drake.learning.screw_fit import Primitive
 
 
 @dataclass
-class Motion:
-    """One constant-screw motion in the frame of its start pose.
-
-    kind 'screw': unit axis s, point q nearest the start-frame origin, pitch
-    h (m/rad), theta_end in rad; kind 'translation': unit direction s,
-    theta_end in m. duration_s: how long the motion takes (dwells excluded).
-    """
-
-    kind: str
-    s: np.ndarray
-    q: np.ndarray
-    h: float
-    theta_end: float
-    duration_s: float
-
-    def twist(self):
-        return geometry.Screw(self.kind, self.s, self.q, self.h).twist()
+class Motion(Primitive):
+    """One ground-truth constant-screw motion: a Primitive in the frame of its
+    start pose (duration_s excludes the dwells around it)."""
 
     def body_magnitudes(self):
         """(total rotation in rad, total EE-origin translation in m) of the motion."""
-        R, p = geometry.exp_se3_matrix(self.twist(), self.theta_end)
+        R, p = self.displacement()
         return float(np.linalg.norm(geometry.log_so3(R))), float(np.linalg.norm(p))
 
 
