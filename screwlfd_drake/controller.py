@@ -148,6 +148,7 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         if needs_alignment or early_stall is not None:
             spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt))
             wrench_inputs.append((spiral, "wrench_E"))
+            measured_inputs.append((spiral, "X_WE_measured"))
             b.Connect(selected, spiral.GetInputPort("X_WE_start"))
             wire(supervisor, "spiral_enable", spiral, "enable")
             wire(spiral, "status", supervisor, "spiral_status")

@@ -38,6 +38,11 @@ class SpiralSearchConfig:
     # Ours: integral gain (m/s per N) and speed cap of the pressing depth.
     press_gain_m_per_Ns: float = 0.0005
     press_max_speed_m_s: float = 0.005
+    # Ours: the tool advancing this far along the approach axis shows that no
+    # surface blocks it (the peg is going in), so from then on a push below
+    # termination_force_N is a drop too; on a surface the advance stays near
+    # zero (the contact's give), while the press builds the push.
+    drop_travel_m: float = 0.002
 
 
 @dataclass

@@ -49,6 +49,7 @@ class SpiralSearch(LeafSystem):
     input_ports:
     - wrench_E
     - X_WE_start
+    - X_WE_measured
     - enable
     output_ports:
     - X_WE_desired
@@ -61,6 +62,8 @@ class SpiralSearch(LeafSystem):
       applies to the tool, in the EE frame E about E's origin.
     - X_WE_start: RigidTransform, latched on the first enabled tick (no
       feedthrough).
+    - X_WE_measured: RigidTransform, the measured EE pose (how far the tool
+      has advanced along the approach axis; no feedthrough).
     - enable: 1-vector; the search runs while it is 1 and restarts on the
       next rising edge.
     - X_WE_desired: the start pose with its z axis turned onto the insertion
@@ -74,12 +77,18 @@ class SpiralSearch(LeafSystem):
     After the alignment the spiral point is resampled at rate_hz: sample k
     at search time t_k = k / rate_hz lies at radius radial_rate t_k and
     angle angular_rate t_k. Meanwhile `depth` is an integral force loop that
-    keeps the axial push (-fz) at press_force_N. At every sample the push is
-    compared with termination_force_N: when it is below after the push has
-    once reached it (a drop; while the press still builds up it says
-    nothing), the peg has started to drop in, the spiral stops there and the next samples check it; found
-    once termination_stable_samples consecutive samples are below. A sample
-    above it resumes the spiral where it stopped.
+    keeps the axial push (-fz) at press_force_N. Once the push has reached
+    termination_force_N, or the measured tool has advanced drop_travel_m
+    along the axis since the alignment (no surface holds it: the peg is
+    going in, as when the hole was found before the search began), a push
+    below the termination force is a drop (before either, the press is still
+    building up and it says nothing): the peg has started to drop in, so the depth
+    holds on every tick the push stays below (pressing on would carry the
+    peg into the hole at the loop's speed cap, which is the primitive's
+    job), and the spiral stops at the next sample; the next samples check
+    it, found once termination_stable_samples consecutive samples are below.
+    A push back above the termination force resumes the press, and at a
+    sample the spiral where it stopped.
     `insertion_direction_W` None keeps the start orientation.
     """
 
@@ -92,10 +101,14 @@ class SpiralSearch(LeafSystem):
         self._align_ticks = max(1, round(config.align_duration_s / period_s))
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
+        self._measured = self.DeclareAbstractInputPort("X_WE_measured", AbstractValue.Make(RigidTransform()))
         self._enable = self.DeclareVectorInputPort("enable", 1)
         # [running, ticks since start, spiral samples placed, stable samples,
-        #  pushed (the push has reached termination_force_N)]
+        #  armed (the push has reached termination_force_N or the tool has
+        #  advanced drop_travel_m: a low push is a drop from then on)]
         self._clock = self.DeclareDiscreteState(5)
+        # [approach axis z_S in W (3), measured position along it at the end of the alignment]
+        self._axis = self.DeclareDiscreteState(4)
         # [R0 row-major (9), p0 (3), alignment rotation vector (3), alignment fraction]
         self._frame = self.DeclareDiscreteState(np.concatenate([pose_to_vector(RigidTransform()), np.zeros(4)]))
         self._offset = self.DeclareDiscreteState(3)
@@ -110,7 +123,7 @@ class SpiralSearch(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        running, ticks, placed, stable, pushed = context.get_discrete_state(self._clock).get_value()
+        running, ticks, placed, stable, armed = context.get_discrete_state(self._clock).get_value()
         if self._enable.Eval(context)[0] < 0.5:
             if running:
                 state.get_mutable_vector(self._clock).SetAtIndex(0, 0.0)
@@ -124,16 +137,25 @@ class SpiralSearch(LeafSystem):
         if ticks <= self._align_ticks:
             state.get_mutable_vector(self._frame).SetAtIndex(15, ticks / self._align_ticks)
             state.get_mutable_vector(self._clock).SetAtIndex(1, ticks)
+            if ticks == self._align_ticks:
+                f = context.get_discrete_state(self._frame).get_value()
+                z_S = (rotvec_matrix(f[12:15]) @ f[:9].reshape(3, 3))[:, 2]
+                state.get_mutable_vector(self._axis).SetFromVector(
+                    np.concatenate([z_S, [z_S @ self._measured.Eval(context).translation()]]))
             return
         c = self._c
         x, y, depth = context.get_discrete_state(self._offset).get_value()
         push = -self._wrench.Eval(context)[5]
-        rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
-                   c.press_max_speed_m_s)
-        depth += rate * self._dt
-        pushed = max(pushed, float(push >= c.termination_force_N))
+        if not armed:
+            axis = context.get_discrete_state(self._axis).get_value()
+            advance = axis[:3] @ self._measured.Eval(context).translation() - axis[3]
+            armed = float(push >= c.termination_force_N or advance >= c.drop_travel_m)
+        if not (armed and push < c.termination_force_N):
+            rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
+                       c.press_max_speed_m_s)
+            depth += rate * self._dt
         if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
-            stable = stable + 1 if pushed and push < c.termination_force_N else 0
+            stable = stable + 1 if armed and push < c.termination_force_N else 0
             if stable >= c.termination_stable_samples:
                 state.get_mutable_vector(self._status).SetAtIndex(0, FOUND)
                 state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
@@ -147,7 +169,7 @@ class SpiralSearch(LeafSystem):
                     x, y = radius * math.cos(angle), radius * math.sin(angle)
                     placed += 1
         state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable, pushed])
+        state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable, armed])
 
     def _begin(self, context, state):
         X = self._start.Eval(context)

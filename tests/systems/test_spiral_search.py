@@ -39,6 +39,7 @@ def make(push_N, config=CONFIG):
     simulator, context = simulator_for(system)
     system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -push_N)))
     system.GetInputPort("X_WE_start").FixValue(context, START)
+    system.GetInputPort("X_WE_measured").FixValue(context, START)  # standing on the surface
     system.GetInputPort("enable").FixValue(context, [1])
     advance_ticks(simulator, 1)  # latches the start pose
     return system, simulator, context
@@ -107,3 +108,41 @@ def test_exhausted_beyond_max_radius():
     advance_ticks(simulator, 500)
     assert value(system, context, "status") == EXHAUSTED
     assert value(system, context, "done") == 0.0
+
+
+def test_depth_holds_while_the_push_has_dropped_and_resumes_when_it_is_back():
+    system, simulator, context = make(push_N=CONFIG.press_force_N)
+    advance_ticks(simulator, 1000 + 1)  # aligned, the push has reached the termination force
+    system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -1.0)))  # dropped in
+    held = value(system, context, "offset_S")[2]
+    advance_ticks(simulator, 1200)
+    assert value(system, context, "offset_S")[2] == held
+    back = CONFIG.termination_force_N + 1.0
+    system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -back)))
+    advance_ticks(simulator, 100)
+    rate = CONFIG.press_gain_m_per_Ns * (CONFIG.press_force_N - back)
+    assert value(system, context, "offset_S")[2] == pytest.approx(held + rate * 0.1, rel=1e-9)
+    assert value(system, context, "status") == SEARCHING
+
+
+def test_a_tool_going_in_without_a_push_is_a_drop():
+    # The hole was found before the search began: the press meets no surface,
+    # the push stays low while the tool advances along the axis. Past
+    # drop_travel_m the depth holds and the samples count the drop.
+    system, simulator, context = make(push_N=0.3)
+    advance_ticks(simulator, 1000 + 400)
+    assert value(system, context, "status") == SEARCHING
+    deeper = value(system, context, "offset_S")[2]
+    assert deeper > 0  # pressing on: nothing says the peg is in yet
+    going_in = pose(p=START.translation() + 1.01 * CONFIG.drop_travel_m * DOWN)
+    going_in.set_rotation(START.rotation())
+    system.GetInputPort("X_WE_measured").FixValue(context, going_in)
+    advance_ticks(simulator, 1)
+    held = value(system, context, "offset_S")[2]
+    # Samples at search times 0.5, ..., 2.5 s count it; the fifth is found.
+    advance_ticks(simulator, 2499 - 400)
+    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "offset_S")[2] == held
+    advance_ticks(simulator, 1)
+    assert value(system, context, "status") == FOUND
+    assert value(system, context, "offset_S")[2] == held
