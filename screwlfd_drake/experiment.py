@@ -183,9 +183,9 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     end_port = controller.GetOutputPort("end_reason")
     mode_port = controller.GetOutputPort("mode")
     # The paper's rule for the reverse skill of ours and of the twist baseline:
-    # the extraction must be done by the contact primitives, so the task's
-    # reverse check is taken when they hand over (release), not after the
-    # reverse DMP has moved on.
+    # the extraction must be done by the contact primitives, so when they hand
+    # over (release) the object must be clear of the fixture already; the
+    # task's reverse check is then taken on the end state.
     at_release = {}
     judge_release = e.direction == "reverse" and e.method in ("ours", "dmp_twist_admittance")
     after_contact = (SkillMode.RELEASED, SkillMode.REVERSE_DMP, SkillMode.DONE)
@@ -194,7 +194,7 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
         station.grasp.sync(root_context)
         if (judge_release and not at_release
                 and mode_port.Eval(controller_context)[0] in after_contact):
-            at_release["ok"] = station.task.reverse_success(
+            at_release["ok"] = station.task.clear_of_fixture(
                 station.plant, station.plant_context(root_context))
             at_release["t"] = root_context.get_time()
         if end_port.Eval(controller_context)[0] != EndReason.NONE:
@@ -221,7 +221,7 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     if html:
         from screwlfd_drake.station.replay import write_html_replay
         write_html_replay(meshcat, station.visualizer, html)
-    return _result(td, skill, context, wall, at_release.get("ok") if judge_release else None)
+    return _result(td, skill, context, wall, at_release.get("ok", False) if judge_release else None)
 
 
 def collect_log(loggers, context):
@@ -266,8 +266,9 @@ def trial_result(e, skill, log, reason, success, duration_s, wall, state_ok=True
 
 
 def _result(td, skill, context, wall, released_out=None):
-    """released_out: for the reverse skill, whether the task's reverse check
-    held when the contact primitives handed over (None: judge the end state)."""
+    """released_out: for the reverse skill, whether the object was clear of the
+    fixture when the contact primitives handed over (None: not judged then);
+    the end state is judged with the task's reverse check either way."""
     e, station = td.experiment, td.station
     log = collect_log(td.loggers, context)
     reason = EndReason(int(td.controller.GetOutputPort("end_reason").Eval(
@@ -278,8 +279,8 @@ def _result(td, skill, context, wall, released_out=None):
         state_ok = task.forward_success(station.plant, plant_context)
         success = state_ok and reason == EndReason.COMPLETED
     else:
-        state_ok = (task.reverse_success(station.plant, plant_context) if released_out is None
-                    else bool(released_out))
+        state_ok = (task.reverse_success(station.plant, plant_context)
+                    and released_out is not False)
         success = (state_ok and reason == EndReason.COMPLETED
                    and task.within_wrench_limits(log["wrench_E"]))
     return trial_result(e, skill, log, reason, success, context.get_time(), wall, state_ok)

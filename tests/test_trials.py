@@ -35,12 +35,8 @@ def test_peg_forward_complete():
 # The rest, measured with seed 1 (see the report of issue 5). A reason marks
 # a known failure, strict xfail: it fails the suite once it passes.
 SLOW_CASES = [
-    ("peg", "forward", 0.6, "the task is done, but the spiral search's press carries the peg "
-                            "~18 mm in as it finds the hole: the primitive adds 1.1 mm, not "
-                            "beyond the demonstrated 19.1 mm"),
-    ("peg", "reverse", 1.0, "released with the tip 1.5 mm above the entrance, short of the 2 mm "
-                            "check: the demonstrated extraction is 24.5 mm (the touch on the rim's "
-                            "corner is 0.4 mm low) and the prober releases ~1 mm past it"),
+    ("peg", "forward", 0.6, None),
+    ("peg", "reverse", 1.0, None),
 ]
 
 

@@ -99,6 +99,13 @@ class Task:
         """The state part of reverse success; see `within_wrench_limits`."""
         raise NotImplementedError
 
+    def clear_of_fixture(self, plant, plant_context) -> bool:
+        """Whether nothing of the fixture holds the object any more, taken when
+        the reverse skill's contact primitives hand over (release): the paper
+        counts an extraction only if the primitives did it, not the reverse
+        DMP after them. Default: the reverse success check itself."""
+        return self.reverse_success(plant, plant_context)
+
     def within_wrench_limits(self, wrench_E, phase=None) -> bool:
         """True if a logged (N, 6) wrench [tx, ty, tz, fx, fy, fz] stays inside
         the limits of `phase` (default: the loosest of the task's phases)."""

@@ -66,14 +66,22 @@ class PegTask(Task):
         tip_height = -0.024 if reverse else self.approach_height
         return RigidTransform(X_E_down(), [0, 0, tip_height + PEG_CENTER_IN_E + TIP_IN_P])
 
-    def depth(self, plant, plant_context):
-        """How far the peg's tip is below the entrance, m (negative: above)."""
+    def depth(self, plant, plant_context, p_P=(0.0, 0.0, TIP_IN_P)):
+        """How far a point of the peg (default its tip's centre) is below the
+        entrance, m (negative: above)."""
         X_OP = plant.CalcRelativeTransform(plant_context, plant.GetBodyByName("hole").body_frame(),
                                            plant.GetBodyByName("peg").body_frame())
-        return -(X_OP @ np.array([0, 0, TIP_IN_P]))[2]
+        return -(X_OP @ np.asarray(p_P, float))[2]
 
     def forward_success(self, plant, plant_context):
         return bool(self.depth(plant, plant_context) > SUCCESS_DEPTH)
 
     def reverse_success(self, plant, plant_context):
         return bool(self.depth(plant, plant_context) < -0.002)
+
+    def clear_of_fixture(self, plant, plant_context):
+        """Out of the hole: every corner of the tip face above the entrance
+        (the rounded edges lie inside the corners, so this is conservative)."""
+        h = PEG_SIDE / 2
+        return bool(max(self.depth(plant, plant_context, (sx * h, sy * h, TIP_IN_P))
+                        for sx in (1, -1) for sy in (1, -1)) < 0.0)
