@@ -56,20 +56,38 @@ def build_controller_for_skill(skill, direction, config=None):
     Forward runs skill.forward_dmp with a guarded approach along the
     demonstrated approach axis (skill.approach_axis_E), then the primitives.
     When the skill's alignment check found the approach blocked, the spiral
-    search first turns the tool's z axis onto the insertion direction: the
-    first primitive's direction s (its axis, for a screw), taken into the
-    world through the demonstrated contact orientation. Reverse runs the
-    negated primitives in reverse order, then skill.reverse_dmp.
+    search first turns the tool's z axis onto the insertion direction (see
+    `insertion_direction_W`). Reverse runs the negated primitives in reverse
+    order, then skill.reverse_dmp.
     """
     config = ControllerConfig() if config is None else config
     if direction == "forward":
-        R_WC = skill.X_WE_contact().rotation().matrix()
-        insertion_W = R_WC @ np.asarray(skill.primitives[0].s, float)
         return build_controller("forward", skill.primitives, skill.forward_dmp, config,
                                 needs_alignment=skill.needs_alignment,
-                                insertion_direction_W=insertion_W,
+                                insertion_direction_W=insertion_direction_W(skill),
                                 approach_axis_E=skill.approach_axis_E)
     return build_controller("reverse", skill.reverse_primitives(), skill.reverse_dmp, config)
+
+
+# The re-alignment corrects a small tilt of the tool's axis against the
+# insertion; a first contact motion further off the tool's axis than this is
+# no insertion along it (the battery's slide along the channel after the
+# cell is set down): turning the tool onto it would re-orient the held object.
+MAX_REALIGNMENT_RAD = np.pi / 4
+
+
+def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD):
+    """The world direction the spiral search turns the tool's z axis onto, or None.
+
+    The first primitive's direction s (its axis, for a screw), taken into
+    the world through the demonstrated contact orientation, when it lies
+    within max_angle_rad of the tool's z axis there; None otherwise: then
+    the search keeps the tool's orientation and presses along its z axis.
+    """
+    R_WC = skill.X_WE_contact().rotation().matrix()
+    s_W = R_WC @ np.asarray(skill.primitives[0].s, float)
+    s_W = s_W / np.linalg.norm(s_W)
+    return s_W if s_W @ R_WC[:, 2] >= np.cos(max_angle_rad) else None
 
 
 def build_controller(direction, primitives, dmp, config=ControllerConfig(), needs_alignment=False,

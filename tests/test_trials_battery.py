@@ -12,12 +12,6 @@ import pytest
 from screwlfd_drake.experiment import run_trial
 from tests.trial_helpers import check, experiment
 
-_BATTERY_FORWARD = (
-    "randomization seed 1 puts the bed 1.6 mm off across the cavity (0.5 mm side clearance), "
-    "so the cell comes down on the side wall's rim; the skill now learns needs_alignment, and "
-    "the trial trips the wrench limit right at contact (4.2 s, complete and unfinished). "
-    "Before that alignment check (0d3d643..63a4f62) the cell slid and tilted on the rim and "
-    "the seat ran 61 mm in free air")
 _BATTERY_REVERSE = (
     "the reversed tilt (cell up about its end at the spring) has no stop and is never "
     "released (the spring keeps the load at ~2, threshold 0.1): it turns on (~5 rad) until "
@@ -26,7 +20,7 @@ _BATTERY_REVERSE = (
 
 @pytest.mark.slow
 @pytest.mark.parametrize("direction", [
-    pytest.param("forward", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_FORWARD)),
+    "forward",
     pytest.param("reverse", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_REVERSE))])
 @pytest.mark.parametrize("unfinished", [1.0, 0.8])  # 0.8 keeps part of the seating move
 def test_battery_trial(direction, unfinished):

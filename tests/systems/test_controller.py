@@ -9,7 +9,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from screwlfd_drake.controller import build_controller
+from screwlfd_drake.controller import build_controller, insertion_direction_W
 from screwlfd_drake.controller_config import controller_config_for_task
 from screwlfd_drake.systems.modes import EndReason, SkillMode
 from screwlfd_drake.learning.screw_fit import Primitive
@@ -254,3 +254,23 @@ def test_without_the_early_stall_rule_a_stall_on_the_rim_ends_the_skill():
     assert SkillMode.SPIRAL_SEARCH not in run.modes
     assert run.end_reason() == EndReason.COMPLETED
     assert run.measured()[2] > -0.002  # still on the rim: the task checker says fail
+
+
+class _ContactSkill:
+    """The two fields insertion_direction_W reads, of a skill held with E's z down."""
+
+    def __init__(self, s):
+        self.primitives = [Primitive("translation", s, (0.0, 0.0, 0.0), math.inf, 0.01, 1.0)]
+
+    def X_WE_contact(self):
+        return RigidTransform(TOOL_DOWN, [0.5, 0.0, 0.1])
+
+
+def test_insertion_direction_is_the_first_primitive_only_near_the_tool_axis():
+    # 10 deg off the tool's axis: re-aligned onto it (world -z tilted towards +x).
+    tilted = (np.sin(np.radians(10)), 0.0, np.cos(np.radians(10)))
+    d = insertion_direction_W(_ContactSkill(tilted))
+    np.testing.assert_allclose(d, TOOL_DOWN.matrix() @ np.array(tilted), atol=1e-12)
+    # A slide across the tool's axis (the battery's) is no insertion: keep the tool.
+    assert insertion_direction_W(_ContactSkill((1.0, 0.0, 0.0))) is None
+    assert insertion_direction_W(_ContactSkill((0.0, 0.0, -1.0))) is None
