@@ -5,10 +5,12 @@ spring channel (with a miss they correct), lowers the cell until its
 negative end touches the floor (the guarded touch: ground-truth contact
 onset), then the three contact phases of the paper, each a ground-truth
 segment: slide the end along the channel against the spring plate,
-compressing the spring by about 6 mm; tilt down about that end onto the
-bottom surface (in two strokes, as the end slides down the plate); a
-final translation towards the positive end seats the cell, and a short
-press. The TeacherHand yields to the contact forces, so the pushes are
+pushing it back by about 8 mm; tilt down about that end onto the bottom
+surface (in two strokes, as the end slides down the plate), which pushes
+the plate on to about 11 mm; a final translation of about 7 mm towards
+the positive end seats the cell, and a short press. The seat is longer
+than the segmentation's 5 mm dwell cleanup (a seat of 3-4 mm, from a 6 mm
+compression, was merged into the tilt). The TeacherHand yields to the contact forces, so the pushes are
 commanded a couple of millimetres beyond where the cell can go.
 
 `demonstrate_battery` records it through the station's teacher
@@ -23,7 +25,10 @@ from screwlfd_drake.fixtures.stand_scenarios import X_FB_pivot
 from screwlfd_drake.tasks.battery import START_TILT_DEG, BatteryTask, X_BE
 from screwlfd_drake.teacher.script import CONTACT_N, Phase
 
-COMPRESSION_M = 0.006       # the tilt needs about 5 mm
+# Where the top end edge is pushed, past the plate's rest: the plate meets
+# the end face lower down (fixtures/battery.py), so it is pushed back less
+# while the cell is tilted; the cell seated 3 mm, so the seat is ~8 mm.
+COMPRESSION_M = 0.011
 BEYOND_M = 0.002            # commanded past the target: the teacher's hand yields
 
 

@@ -49,6 +49,9 @@ def test_geometry_mirrors_the_model_files(built):
     X_FP0 = fixture.spring.frame_on_child().body().EvalPoseInWorld(plant.CreateDefaultContext())
     assert (X_WF.inverse() @ X_FP0).translation()[0] == pytest.approx(g.plate_rest_x)
     assert fixture.spring.position_upper_limits()[0] == pytest.approx(g.plate_travel)
+    size, X = _box_size(plant, scene_graph, fixture.spring.frame_on_child().body(), "plate")
+    assert X.translation()[2] + size[2] / 2 == pytest.approx(g.plate_top)
+    assert g.plate_top < g.cell_size[2]   # the top end edge is above the plate
     springs = [plant.get_force_element(ForceElementIndex(i))
                for i in range(plant.num_force_elements())]
     (spring,) = [s for s in springs if isinstance(s, PrismaticSpring)]
@@ -103,9 +106,10 @@ def test_scripted_insertion_compresses_the_spring_and_seats_the_cell():
     # The plate is still pushed back at the end by the seated cell.
     assert 0.002 < compression[-1] < 0.0035
     assert log["inserted"][-1] and not log["inserted"][0]
-    # The phases come in order: full compression before the cell is in.
+    # The phases come in order: the spring is pushed back past the seated
+    # cell's 3 mm before the cell is in (it clears the positive-end wall only so).
     first_in = np.flatnonzero(log["inserted"])[0]
-    assert compression[:first_in].max() > 0.005
+    assert compression[:first_in].max() > 0.004
 
 
 def test_scripted_extraction_pushes_against_the_spring():
