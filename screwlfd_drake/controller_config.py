@@ -97,7 +97,11 @@ class ReleaseProbingConfig:
     # from it. The 6D admittance's lateral stiffness (K = 1000 N/m) caps the
     # force a blocked dither builds at about K x (2 r - clearance): 2.5 N for
     # r = 1.5 mm in a 0.5 mm gap, L = 0.25 with kF_perp = 0.1, while a free
-    # tool reads L ~ 0; the threshold sits between. Tune on the station.
+    # tool reads L ~ 0; the threshold sits between. Measured on the simulated
+    # peg (seed 1): a probe in the hole reads median |L| 0.29-0.42, a free one
+    # 0.07, not 0: the wrist sensor also feels the hand's inertia under the
+    # dither (r (2 pi f)^2 = 0.95 m/s^2 at 4 Hz); at 2 Hz the free probe
+    # reads 0.02-0.03 and the blocked one 0.24-0.41.
     radius_m: float = 0.0015
     frequency_hz: float = 4.0      # dither revolutions per second
     load_threshold: float = 0.1    # released when median |L| over a window is below
