@@ -1,10 +1,12 @@
 """Full battery trials on the simulated station (slow): forward and reverse,
 from a complete and an unfinished bundled demonstration (seed 0), against
-the seeded fixture error of randomization seed 1.
+the seeded fixture error of randomization seed 1 (the bed 1.6 mm off across
+the cavity, which has 0.5 mm side clearance: the forward skill sets the cell
+down on the side wall's rim and finds the cavity by the spiral search).
 
-Known failures are marked `xfail(strict=True)` with the measured reason:
-they fail the suite as soon as they start passing, so the mark goes with the
-fix (issue 5).
+Known failures would be marked `xfail(strict=True)` with the measured
+reason, so that they fail the suite as soon as they start passing (issue 5);
+all four pass now.
 """
 
 import pytest
@@ -12,16 +14,15 @@ import pytest
 from screwlfd_drake.experiment import run_trial
 from tests.trial_helpers import check, experiment
 
-_BATTERY_REVERSE = (
-    "the reversed tilt (cell up about its end at the spring) has no stop and is never "
-    "released (the spring keeps the load at ~2, threshold 0.1): it turns on (~5 rad) until "
-    "the wrench limit (33-41 s)")
-
 
 @pytest.mark.slow
-@pytest.mark.parametrize("direction", [
-    "forward",
-    pytest.param("reverse", marks=pytest.mark.xfail(strict=True, reason=_BATTERY_REVERSE))])
+@pytest.mark.parametrize("direction", ["forward", "reverse"])
 @pytest.mark.parametrize("unfinished", [1.0, 0.8])  # 0.8 keeps part of the seating move
 def test_battery_trial(direction, unfinished):
-    check(run_trial(experiment("battery", direction, unfinished)), unfinished)
+    result = run_trial(experiment("battery", direction, unfinished))
+    # Progress past the demonstrated end is the forward skill's requirement
+    # (issue 5). The reverse skill's last primitive ends at release, not at a
+    # length: from the 0.8 demonstration the slide back lifts the cell clear
+    # after 18 of its demonstrated 27 mm, as the tilt before it went further
+    # (56 deg) than demonstrated (16 deg).
+    check(result, unfinished if direction == "forward" else 1.0)
