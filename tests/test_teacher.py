@@ -123,6 +123,24 @@ def test_bundled_peg_demonstration_learns_a_blocked_straight_insertion():
     assert np.degrees(np.arccos(abs(insertion.s[2]))) < 3.0
 
 
+def test_bundled_lock_demonstration_learns_a_blocked_straight_insertion_and_a_turn():
+    # The lock trials learn from seed 0: its touch lands on the keyway's
+    # corner (flagged, so execution searches), it shifts onto the axis by
+    # under a millimetre (the insertion's fitted axis stays near the
+    # keyway's), and 60 % of its contact phase already holds part of the turn.
+    from screwlfd_drake.demonstration_editing import truncate
+    from screwlfd_drake.learning.skill import learn
+    demo = load_demonstration(DATA_DIR / "lock_0.npz")
+    skill = learn(demo)
+    assert skill.needs_alignment
+    insertion, turn = skill.primitives
+    assert insertion.kind == "translation" and turn.kind == "screw"
+    assert np.degrees(np.arccos(abs(insertion.s[2]))) < 1.5
+    unfinished = learn(truncate(demo, 0.6))
+    assert [p.kind for p in unfinished.primitives] == ["translation", "screw"]
+    assert 0.2 < unfinished.primitives[1].theta_end < turn.theta_end
+
+
 @pytest.mark.parametrize("args, message", [
     (["--unfinished", "1.5", "-o", "x.npz"], "--unfinished must be in (0, 1]"),
     (["-o", "x.txt"], "unknown demonstration format"),

@@ -2,15 +2,16 @@
 
 O is the keyway's entrance centre, z out of the keyway; the plug turns about
 O's z, from 0 (locked) to OPEN_ANGLE, where a joint limit stops it. The
-keyway is 2.4 x 10.4 mm for a 2 x 10 mm blade (0.4 mm clearance, under the
-paper's 0.5 mm). The key's frame K sits on E (z along the blade, towards
+keyway is 2.4 x 10.4 mm for a 2 x 10 mm blade (0.4 mm clearance: the paper's
+lock has "less than 0.5 mm"; at 0.5 mm the teacher's touch on the corner
+turned into a slide or a hang more often). The key's frame K sits on E (z along the blade, towards
 its tip); the bow is held, the blade starts 10 mm beyond E. The key is fully
 in when its bow rests on the plug (depth 25 mm). A ward plate holds a turned
 key in: it comes out only at angle 0.
 """
 
 import numpy as np
-from pydrake.geometry import Sphere
+from pydrake.geometry import ProximityProperties, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import (PdControllerGains, RevoluteJoint,
                                     SpatialInertia, UnitInertia)
@@ -33,6 +34,11 @@ OPEN_ANGLE = np.pi / 2
 PLUG_KP, PLUG_KD, PLUG_EFFORT = 20.0, 0.05, 2.0
 RETURN_SPRING = 0.08                 # Nm/rad while free: ~0.13 Nm at the open stop
 ANGLE_TOLERANCE = np.deg2rad(5)   # more than the key's free play in the keyway (~3 deg)
+# Metal key in a metal keyway: with the station's moderate contact stiffness
+# the key, turned back against the shut stop until the progress stalls
+# (0.3 Nm), stood 11 deg past the plug, hooked under the ward and could not
+# be drawn out; ten times stiffer it stands 7 deg past (100 times: no less).
+KEYWAY_STIFFNESS_FACTOR = 10.0
 
 
 class LockTask(Task):
@@ -43,6 +49,9 @@ class LockTask(Task):
     grasp_width = BOW[1]
 
     def add_to_plant(self, plant, X_WO, props):
+        props = ProximityProperties(props)
+        props.UpdateProperty("material", "point_contact_stiffness", KEYWAY_STIFFNESS_FACTOR
+                             * props.GetProperty("material", "point_contact_stiffness"))
         lock = plant.AddModelInstance("lock")
         housing = plant.AddRigidBody("lock_housing", lock, SpatialInertia(
             1.0, np.zeros(3), UnitInertia.SolidBox(0.04, 0.04, 0.04)))

@@ -36,10 +36,6 @@ def X_OE_tip(tip_in_E, x=0.0, y=0.0, height=0.0, yaw=0.0):
     return RigidTransform(X_E_down(yaw), [x, y, height + tip_in_E])
 
 
-def with_xy(x, y):
-    return lambda A: RigidTransform(A.rotation(), [x, y, A.translation()[2]])
-
-
 def turned(angle):
     return lambda A: RigidTransform(RotationMatrix.MakeZRotation(angle) @ A.rotation(),
                                     RotationMatrix.MakeZRotation(angle) @ A.translation())
@@ -57,15 +53,11 @@ def _approach(rng, tip, x, y, height):
     ]
 
 
-def _touch_and_slide(rng, tip, height, offset_axis, press_N):
-    speed = rng.uniform(0.008, 0.012)
-    return [
-        Phase("touch", (height + 0.005) / speed,
-              lambda A: RigidTransform(A.rotation(), A.translation() - [0, 0, height + 0.005]),
-              until_contact_N=CONTACT_N),
-        Phase("slide", rng.uniform(0.6, 1.0), with_xy(0.0, 0.0), skew=rng.uniform(0.8, 1.3),
-              press_N=press_N),
-    ]
+def _touch(height, speed):
+    """A guarded move down from `height` above the entrance at `speed`, ending on contact."""
+    return Phase("touch", (height + 0.005) / speed,
+                 lambda A: RigidTransform(A.rotation(), A.translation() - [0, 0, height + 0.005]),
+                 until_contact_N=CONTACT_N)
 
 
 def peg_script(task, rng):
@@ -100,19 +92,33 @@ def peg_script(task, rng):
 
 
 def lock_script(task, rng):
-    from screwlfd_drake.tasks.lock import FULL_DEPTH, OPEN_ANGLE, TIP_IN_K
+    from screwlfd_drake.tasks.lock import BLADE, CLEARANCE, FULL_DEPTH, OPEN_ANGLE, TIP_IN_K
     tip = TIP_IN_K
-    # The blade's tip lands on the plug beside the keyway, then slides in.
-    miss = rng.choice([-1.0, 1.0]) * rng.uniform(0.0016, 0.0022)
-    height = rng.uniform(0.006, 0.010)
-    return (_approach(rng, tip, miss, 0.0, height)
-            + _touch_and_slide(rng, tip, height, 0, press_N=rng.uniform(2.5, 3.5))
-            + [Phase("insert", rng.uniform(1.5, 2.2), lambda A: X_OE_tip(tip, 0, 0, -FULL_DEPTH + 0.0005),
+    # A person lines the key up by eye and ends about a millimetre off,
+    # across the blade or along it: the blade's rounded tip edge (radius
+    # half its thickness) lands on the keyway's corner, its centre 0-0.2 mm
+    # inside it, so the touch reads a mostly axial press. Feeling the key
+    # blocked, the person shifts it onto the keyway's axis, still pressing,
+    # and it drops in; then pushes it straight home. (A miss far onto the
+    # plug's face needs a long slide, which tilts the learned insertion axis.)
+    corner = (BLADE[0] + CLEARANCE) / 2      # the edge's centre right above the corner
+    off = rng.choice([-1.0, 1.0]) * (corner - rng.uniform(0.0, 0.0002))
+    side = rng.uniform(-0.5, 0.5) * CLEARANCE / 2
+    x, y = (off, side) if rng.integers(2) == 0 else (side, off)
+    height, speed, press = rng.uniform(0.006, 0.010), rng.uniform(0.008, 0.012), rng.uniform(3.0, 4.0)
+    return (_approach(rng, tip, x, y, height)
+            + [_touch(height, speed),
+               Phase("feel", rng.uniform(0.25, 0.4), press_N=press),
+               Phase("centre", rng.uniform(0.25, 0.4),
+                     lambda A: RigidTransform(A.rotation(), [0, 0, A.translation()[2]]),
+                     skew=rng.uniform(0.8, 1.2), press_N=press),
+               Phase("insert", rng.uniform(1.4, 1.9), lambda A: X_OE_tip(tip, 0, 0, -FULL_DEPTH + 0.0005),
                      skew=rng.uniform(0.7, 1.3)),
-               Phase("seat", rng.uniform(0.5, 0.8), press_N=rng.uniform(3.0, 4.0)),
-               Phase("turn", rng.uniform(2.0, 3.0), turned(OPEN_ANGLE + np.deg2rad(rng.uniform(3, 5))),
-                     skew=rng.uniform(0.8, 1.25), press_N=rng.uniform(2.0, 3.0), segment_start=True),
-               Phase("hold", rng.uniform(0.3, 0.5), press_N=2.0)])
+               Phase("seat", rng.uniform(0.4, 0.6), press_N=press),
+               # A lock is turned slowly, leaning on the key so it stays home.
+               Phase("turn", rng.uniform(3.5, 4.5), turned(OPEN_ANGLE + np.deg2rad(rng.uniform(3, 5))),
+                     skew=rng.uniform(0.8, 1.25), press_N=press, segment_start=True),
+               Phase("hold", rng.uniform(0.3, 0.5), press_N=press)])
 
 
 SCRIPTS = {"peg": peg_script, "lock": lock_script}
