@@ -5,10 +5,11 @@ spring channel (with a miss they correct), lowers the cell until its
 negative end touches the floor (the guarded touch: ground-truth contact
 onset), then the three contact phases of the paper, each a ground-truth
 segment: slide the end along the channel against the spring plate,
-pushing it back by about 8 mm; tilt down about that end onto the bottom
+pushing it back by about 6 mm; tilt down about that end onto the bottom
 surface (in two strokes, as the end slides down the plate), which pushes
-the plate on to about 11 mm; a final translation of about 7 mm towards
-the positive end seats the cell, and a short press. The seat is longer
+the plate on to about 11 mm; a final translation of about 8 mm towards
+the positive end seats the cell, and a short press (seed 0, measured with
+`spring_compression_during_demo`). The seat is longer
 than the segmentation's 5 mm dwell cleanup (a seat of 3-4 mm, from a 6 mm
 compression, was merged into the tilt). The TeacherHand yields to the contact forces, so the pushes are
 commanded a couple of millimetres beyond where the cell can go.

@@ -101,7 +101,7 @@ def test_lifted_cell_is_extracted_only_above_the_rim(built):
 def test_scripted_insertion_compresses_the_spring_and_seats_the_cell():
     log = run_battery_on_stand(reverse=False)
     compression = log["compression"]
-    assert compression.max() > 0.005          # the tilt needs >= ~5 mm
+    assert compression.max() > 0.005          # well past the seated cell's 3 mm
     assert log["spring_force"].max() > 2.5 + GEOMETRY.spring_stiffness * 0.003
     # The plate is still pushed back at the end by the seated cell.
     assert 0.002 < compression[-1] < 0.0035
