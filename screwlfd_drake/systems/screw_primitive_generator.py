@@ -49,6 +49,9 @@ class ScrewPrimitiveGenerator(LeafSystem):
     - X_WE_start: RigidTransform, latched as T0 on the tick the epoch changes.
       Wire it to the pose command before this system (the PoseSelector's
       output) so that a new primitive starts where the last source left off.
+      A different primitive following a latched one starts from
+      X_WE_measured instead: the current pose, not the stalled desired pose
+      of its predecessor (SkillSupervisor resets the admittance with it).
     - X_WE_measured: RigidTransform, the measured EE pose.
     - primitive_index: the primitive to run, latched with T0.
     - primitive_epoch: a counter; each change starts primitive_index anew.
@@ -110,7 +113,9 @@ class ScrewPrimitiveGenerator(LeafSystem):
         if epoch == context.get_discrete_state(self._latch).GetAtIndex(0):
             return
         index = min(max(int(self._index.Eval(context)[0]), 0), len(self._axes) - 1)
-        X0 = self._start.Eval(context)
+        latch = context.get_discrete_state(self._latch)
+        follows = latch.GetAtIndex(0) >= 0 and index != int(latch.GetAtIndex(1))
+        X0 = (self._measured if follows else self._start).Eval(context)
         state.get_mutable_vector(self._latch).SetFromVector(
             np.concatenate([[epoch, index], pose_to_vector(X0)]))
 

@@ -42,6 +42,7 @@ class Phase(NamedTuple):
     end_reason: EndReason = EndReason.NONE
     mark: float = math.nan       # when the forward DMP was first seen done
     searched: bool = False       # the spiral search has run
+    restart: bool = False        # this handover starts the next primitive after another
 
     def __deepcopy__(self, memo):
         # Drake clones abstract state by deepcopy twice a tick; an immutable
@@ -119,7 +120,13 @@ class SkillSupervisor(LeafSystem):
     visible at once, so the systems that latch a start pose read it on the
     next tick, while pose_source and rewind_angle switch only after that
     tick. Their start pose is then the pose still being commanded, and the
-    command stays continuous across the switch.
+    command stays continuous across the switch. The exception is the
+    handover from one primitive to the next: each primitive starts from the
+    current pose (the paper), so the generator latches the measured pose
+    and admittance_mode is RESET for that tick. A primitive ends stalled,
+    its desired pose driven into the obstacle until the load stopped it
+    (for the lock's insertion 0.5 x 20 N); carried over, that push loads
+    the next primitive (the key's turn read it as a 19 N axial load).
     """
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
@@ -149,8 +156,9 @@ class SkillSupervisor(LeafSystem):
             "probe_enable": lambda ph: ph.mode == SkillMode.PRIMITIVE and not self._forward,
             "spiral_enable": lambda ph: ph.mode == SkillMode.SPIRAL_SEARCH,
             "dmp_enable": lambda ph: ph.mode in (SkillMode.FREE_SPACE, SkillMode.REVERSE_DMP),
-            "admittance_mode": lambda ph: (AdmittanceMode.FROZEN if ph.mode in (
-                SkillMode.SAFE_HOLD, SkillMode.TIMEOUT) else AdmittanceMode.ACTIVE),
+            "admittance_mode": lambda ph: (
+                AdmittanceMode.FROZEN if ph.mode in (SkillMode.SAFE_HOLD, SkillMode.TIMEOUT)
+                else AdmittanceMode.RESET if ph.handover and ph.restart else AdmittanceMode.ACTIVE),
             "rewind_angle": lambda ph: ph.rewind,
             "hand.command": lambda ph: 0.0 if ph.mode in _HAND_OPEN else 1.0,
             "end_reason": lambda ph: ph.end_reason,
@@ -189,10 +197,12 @@ class SkillSupervisor(LeafSystem):
         """The handover Phase into `mode`; entering PRIMITIVE starts a new epoch."""
         primitive = mode == SkillMode.PRIMITIVE
         keeps_rewind = mode in TERMINAL_MODES or mode == SkillMode.REGRASP_CLOSE
-        return Phase(mode=mode, epoch=ph.epoch + primitive, index=ph.index if index is None else index,
+        index = ph.index if index is None else index
+        return Phase(mode=mode, epoch=ph.epoch + primitive, index=index,
                      entry_time=t, handover=True, source=ph.source, pending_source=_SOURCE[mode],
                      rewind=ph.rewind, pending_rewind=ph.rewind if keeps_rewind else 0.0,
-                     end_reason=reason, searched=ph.searched or mode == SkillMode.SPIRAL_SEARCH)
+                     end_reason=reason, searched=ph.searched or mode == SkillMode.SPIRAL_SEARCH,
+                     restart=primitive and ph.mode == SkillMode.PRIMITIVE and index != ph.index)
 
     def _next(self, ph, context, t):
         """The next Phase, or None to stay."""

@@ -115,3 +115,28 @@ def test_start_input_has_no_direct_feedthrough():
     start = system.GetInputPort("X_WE_start").get_index()
     for name in ("X_WE_desired", "axis_E", "rotation"):
         assert not system.HasDirectFeedthrough(start, system.GetOutputPort(name).get_index())
+
+
+def test_the_next_primitive_starts_from_the_measured_pose():
+    # A stalled primitive's desired pose is pushed into the obstacle; the
+    # next starts where the tool is.
+    system, simulator, context, fix = make(0, 0.5)
+    X_measured = pose((0.31, -0.19, 1.09), (0.45, 0.12, 0.41))
+    fix["X_WE_measured"].FixValue(context, X_measured)
+    fix["X_WE_start"].FixValue(context, X0 @ RigidTransform([0.0, 0.0, 0.003]))
+    fix["primitive_index"].FixValue(context, [1])
+    fix["primitive_epoch"].FixValue(context, [2])
+    fix["theta"].FixValue(context, [0.0])
+    advance_ticks(simulator, 1)
+    assert_pose_close(desired(system, context), X_measured)
+
+
+def test_the_same_primitive_restarted_starts_from_the_start_input():
+    system, simulator, context, fix = make(0, 0.5)
+    X_start = X0 @ RigidTransform([0.0, 0.0, 0.003])
+    fix["X_WE_measured"].FixValue(context, pose((0.31, -0.19, 1.09), (0.45, 0.12, 0.41)))
+    fix["X_WE_start"].FixValue(context, X_start)
+    fix["primitive_epoch"].FixValue(context, [2])
+    fix["theta"].FixValue(context, [0.0])
+    advance_ticks(simulator, 1)
+    assert_pose_close(desired(system, context), X_start)

@@ -228,3 +228,35 @@ def test_a_stall_past_the_early_threshold_ends_normally():
     h.set("theta_measured", 0.02)
     h.pulse("progress_done")
     assert h.mode() == SkillMode.DONE
+
+
+def test_the_handover_to_the_next_primitive_resets_the_admittance_for_one_tick():
+    # Each primitive starts from the current pose: the push that stalled the
+    # last one must not load the next, so the correction restarts at zero.
+    h = Harness("forward", n=2)
+    h.tick(50)
+    h.pulse("contact")
+    assert h.out("admittance_mode") == AdmittanceMode.ACTIVE  # the first primitive keeps it
+    h.tick(10)
+    h.pulse("progress_done")
+    assert h.out("primitive_index") == 1
+    assert h.out("admittance_mode") == AdmittanceMode.RESET
+    h.tick()
+    assert h.out("admittance_mode") == AdmittanceMode.ACTIVE
+
+
+def test_a_regrasp_restart_of_the_same_primitive_keeps_the_admittance():
+    h = Harness("forward", n=1, regrasp=RegraspConfig(enabled=True))
+    h.tick(50)
+    h.pulse("contact")
+    h.tick(5)
+    h.set("rotation", 10.0)
+    modes = []
+    for _ in range(5000):
+        h.tick()
+        h.set("rotation", 0.0)
+        modes.append(h.out("admittance_mode"))
+        if h.mode() == SkillMode.PRIMITIVE:
+            break
+    assert h.mode() == SkillMode.PRIMITIVE
+    assert AdmittanceMode.RESET not in modes
