@@ -119,3 +119,37 @@ def test_scripted_extraction_pushes_against_the_spring():
     assert log["compression"].max() > seated + 0.002
     assert log["extracted"][-1]
     assert abs(log["compression"][-1]) < 1e-4   # plate back on its rest stop
+
+
+def _min_distance_to(built, X_FB, plate_q, body):
+    """Smallest signed distance between the cell and `body`'s geometries, m."""
+    plant, scene_graph, fixture, diagram = built
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetFreeBodyPose(plant_context, fixture.battery, X_WF @ X_FB)
+    fixture.spring.set_translation(plant_context, plate_q)
+    query = scene_graph.get_query_output_port().Eval(
+        scene_graph.GetMyContextFromRoot(context))
+    cell = set(plant.GetCollisionGeometriesForBody(fixture.battery))
+    other = set(plant.GetCollisionGeometriesForBody(body))
+    return min(p.distance for p in query.ComputeSignedDistancePairwiseClosestPoints(0.05)
+               if {p.id_A, p.id_B} & cell and {p.id_A, p.id_B} & other)
+
+
+@pytest.mark.parametrize("tilt_deg, touches", [(10.0, True), (30.0, True), (65.0, False)])
+def test_cell_tilted_up_about_its_top_end_edge_swings_off_the_spring_plate(
+        built, tilt_deg, touches):
+    # The reverse skill's tilt: the seated cell pushed 4 mm on towards the
+    # spring (7 mm past the plate's rest), then turned positive end up about
+    # its top end edge. The plate follows the end face to its rest stop; the
+    # cell is free of it once no part of the cell is where the plate rests.
+    g = GEOMETRY
+    flat = RigidTransform(X_FB_seated().translation() + [0.004, 0.0, 0.0])
+    edge = flat.translation() + [g.cell_size[0] / 2, 0.0, g.cell_size[2] / 2]
+    R = RotationMatrix.MakeYRotation(np.radians(tilt_deg))
+    X_FB = RigidTransform(R, edge - R @ edge) @ flat
+    plate = built[2].spring.frame_on_child().body()
+    distance = _min_distance_to(built, X_FB, 0.0, plate)
+    assert (distance < 0.0) == touches, distance
+    if not touches:   # nor does it touch the bed: free
+        assert _min_distance_to(built, X_FB, 0.0, built[2].bed) > 0.0
