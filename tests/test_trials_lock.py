@@ -13,13 +13,10 @@ from screwlfd_drake.experiment import run_trial
 from tests.trial_helpers import check, experiment
 
 CASES = [
-    ("forward", 1.0, "after the search the insertion stalls at 20.4 mm of 25.1 mm (the "
-                             "learned direction is 1.6 deg off, the teacher's slide), the turn then "
-                             "trips the wrench limit"),
-    ("forward", 0.6, "after the search the insertion stalls at 20.4 mm, task not done"),
-    ("reverse", 1.0, "lateral oscillation (+-18 N) while turning back, wrench limit at 2.1 s "
-                             "past the end stop"),
-    ("reverse", 0.6, "wrench limit after 0.3 s"),
+    ("forward", 1.0, None),
+    ("forward", 0.6, None),
+    ("reverse", 1.0, None),
+    ("reverse", 0.6, None),
 ]
 
 
