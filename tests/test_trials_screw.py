@@ -69,6 +69,21 @@ def test_screw_turns_in_its_thread_without_tripping_the_limits(screw_skill):
     assert np.max(np.linalg.norm(wrench[3:], axis=0)) < 5.0
 
 
+def test_screw_reverse_releases_once_the_last_thread_lets_go(screw_skill, monkeypatch):
+    # Started a few degrees before the loose end (fixtures/screw.py): the
+    # thread lets go, the release probe reads the free screw and the
+    # reverse skill ends released, backed out.
+    from screwlfd_drake import tasks
+    from screwlfd_drake.tasks.screw import ENGAGED_TURNS, ScrewTask
+    monkeypatch.setattr(tasks, "make_task", lambda name: ScrewTask(
+        reverse_threads_remaining=ENGAGED_TURNS - 0.05))
+    e = experiment("screw", "reverse")
+    e.simulation.duration_s = 8.0
+    result = run_trial(e, screw_skill)
+    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
+    assert result.reason == "completed" and result.duration_s < 5.0
+
+
 def turned(result):
     """The screw's accumulated progress: theta restarts at every regrasp, so
     sum each grasped segment's peak."""

@@ -53,11 +53,8 @@ class ScrewTask(Task):
                                          ENGAGED_TURNS, compliance=ThreadCompliance())
 
     def add_systems(self, builder, plant):
-        """Holds the thread's play springs (fixtures/screw.ThreadCompliance) at rest."""
-        from pydrake.systems.primitives import ConstantVectorSource
-        port = plant.get_desired_state_input_port(self.fixture.model)
-        rest = builder.AddNamedSystem("thread_play_rest", ConstantVectorSource(np.zeros(port.size())))
-        builder.Connect(rest.get_output_port(), port)
+        """The thread's play springs (fixtures/screw.ThreadCompliance), let go past the last thread."""
+        self.fixture.add_engagement(builder, plant)
 
     def held_bodies(self, plant):
         return [plant.GetBodyByName("screw")]
