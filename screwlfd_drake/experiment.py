@@ -17,18 +17,17 @@ learned: the controller only knows the nominal pose, as it would only know
 the tag's estimate.
 """
 
-import sys
-import time
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.experiment_config import Experiment, controller_config, resolve, station_config
 from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.pose_logging import PoseToVector
+from screwlfd_drake.skill_run import advance_until_skill_ends
 from screwlfd_drake.systems.modes import EndReason, SkillMode
 from screwlfd_drake.trial_result import TrialResult
 
@@ -159,12 +158,6 @@ def build_diagram(e: Experiment, skill=None, meshcat=None) -> TrialDiagram:
     return TrialDiagram(diagram, station, controller, ik, loggers, e)
 
 
-def _status_line(t, mode, index, theta, wall):
-    name = SkillMode(int(mode)).name
-    return (f"  t={t:6.2f} s  {name}[{int(index)}]  theta={theta:.4g}  "
-            f"({t / max(wall, 1e-9):.2f}x real time)")
-
-
 def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResult:
     """Simulates one experiment; returns its TrialResult (html: write a Meshcat replay)."""
     from screwlfd_drake.station.sim_station import make_simulator
@@ -180,7 +173,6 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     context = simulator.get_mutable_context()
     td.ik.SetPositions(td.ik.GetMyMutableContextFromRoot(context), station.q0)
     controller_context = controller.GetMyContextFromRoot(context)
-    end_port = controller.GetOutputPort("end_reason")
     mode_port = controller.GetOutputPort("mode")
     # The paper's rule for the reverse skill of ours and of the twist baseline:
     # the extraction must be done by the contact primitives, so when they hand
@@ -190,34 +182,18 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False) -> TrialResu
     judge_release = e.direction == "reverse" and e.method in ("ours", "dmp_twist_admittance")
     after_contact = (SkillMode.RELEASED, SkillMode.REVERSE_DMP, SkillMode.DONE)
 
-    def monitor(root_context):
+    def on_step(root_context):
         station.grasp.sync(root_context)
         if (judge_release and not at_release
                 and mode_port.Eval(controller_context)[0] in after_contact):
             at_release["ok"] = station.task.clear_of_fixture(
                 station.plant, station.plant_context(root_context))
             at_release["t"] = root_context.get_time()
-        if end_port.Eval(controller_context)[0] != EndReason.NONE:
-            return EventStatus.ReachedTermination(controller, "skill ended")
-        return EventStatus.Succeeded()
-    simulator.set_monitor(monitor)
+
     if station.visualizer is not None:
         station.visualizer.StartRecording()
-
-    start = time.perf_counter()
-    t_end = e.simulation.duration_s + 1.0  # the controller's own timeout comes first
-    next_report = 5.0
-    while context.get_time() < t_end:
-        status = simulator.AdvanceTo(min(t_end, context.get_time() + 0.5))
-        if progress and context.get_time() >= next_report:
-            print(_status_line(context.get_time(), controller.GetOutputPort("mode").Eval(
-                controller_context)[0], controller.GetOutputPort("primitive_index").Eval(
-                controller_context)[0], controller.GetOutputPort("theta").Eval(
-                controller_context)[0], time.perf_counter() - start), file=sys.stderr, flush=True)
-            next_report += 5.0
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            break
-    wall = time.perf_counter() - start
+    wall = advance_until_skill_ends(simulator, controller, e.simulation.duration_s, on_step,
+                                    progress)
     if html:
         from screwlfd_drake.station.replay import write_html_replay
         write_html_replay(meshcat, station.visualizer, html)

@@ -17,11 +17,12 @@ import time
 import numpy as np
 from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.lcm import LcmInterfaceSystem
 
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.experiment import add_controller, collect_log, learn_experiment_skill, trial_result
+from screwlfd_drake.skill_run import advance_until_skill_ends
 from screwlfd_drake.systems.modes import EndReason
 
 
@@ -83,22 +84,11 @@ def run_hardware_trial(e, skill=None, lcm=None, loopback=False, q0=None, realtim
     simulator.set_target_realtime_rate(realtime_rate)
     context = simulator.get_mutable_context()
     ik.SetPositions(ik.GetMyMutableContextFromRoot(context), q0)
+    simulator.Initialize()
+    wall = advance_until_skill_ends(simulator, controller, e.simulation.duration_s,
+                                    progress=progress)
     controller_context = controller.GetMyContextFromRoot(context)
     end_port = controller.GetOutputPort("end_reason")
-
-    def monitor(root_context):
-        if end_port.Eval(controller_context)[0] != EndReason.NONE:
-            return EventStatus.ReachedTermination(controller, "skill ended")
-        return EventStatus.Succeeded()
-    simulator.set_monitor(monitor)
-    simulator.Initialize()
-    start = time.perf_counter()
-    t_end = e.simulation.duration_s + 1.0
-    while context.get_time() < t_end:
-        status = simulator.AdvanceTo(min(t_end, context.get_time() + 0.5))
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            break
-    wall = time.perf_counter() - start
     reason = EndReason(int(end_port.Eval(controller_context)[0]))
     log = collect_log(loggers, context)
     return trial_result(e, skill, log, reason, reason == EndReason.COMPLETED,
