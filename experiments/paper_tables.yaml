@@ -12,5 +12,5 @@ unfinished_fraction: {peg: 0.6, lock: 0.8, battery: 0.8, screw: 0.5}
 trials_per_cell: 5
 first_seed: 1
 teacher_seed: 0
-duration_s: 60
+duration_s: 0      # each task's experiments/TASK_DIRECTION.yaml (its settings too)
 workers: 0

@@ -40,7 +40,9 @@ class TrialSweep:
     trials_per_cell: int = 5
     first_seed: int = 1
     teacher_seed: int = 0
-    duration_s: float = 60.0
+    # Simulated seconds per trial; 0 keeps the duration of the task's own
+    # experiment YAML (experiments/TASK_DIRECTION.yaml).
+    duration_s: float = 0.0
     # 0: one worker per core.
     workers: int = 0
 
@@ -66,8 +68,8 @@ def check(sweep: TrialSweep, label):
                 bad(f"unfinished_fraction.{task}", f"must be in (0, 1), got {f}")
     if sweep.trials_per_cell < 1:
         bad("trials_per_cell", "must be at least 1")
-    if sweep.duration_s <= 0:
-        bad("duration_s", "must be positive")
+    if sweep.duration_s < 0:
+        bad("duration_s", "must be positive (or 0: the task's experiment YAML)")
     if sweep.workers < 0:
         bad("workers", "must be >= 0")
 
@@ -84,16 +86,20 @@ def _run_one(job):
     """One trial in a worker: its summary row (never raises; a crash is a row too)."""
     sweep, (method, task, direction, demonstration, seed) = job
     from screwlfd_drake.experiment import run_trial
-    from screwlfd_drake.experiment_config import (
-        DemonstrationSource, Experiment, SimulationSettings, validate)
+    from screwlfd_drake.experiment_config import DemonstrationSource, load_experiment, validate
+    from screwlfd_drake.paths import EXPERIMENTS_DIR
     fraction = sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
     row = {"method": method, "task": task, "direction": direction,
            "demonstration": demonstration, "seed": seed, "unfinished_fraction": fraction}
     try:
-        e = validate(Experiment(
-            task=task, direction=direction, method=method, randomization_seed=seed,
-            demonstration=DemonstrationSource(teacher_seed=sweep.teacher_seed, unfinished=fraction),
-            simulation=SimulationSettings(duration_s=sweep.duration_s)))
+        # The task's own experiment (its station and controller settings), with
+        # the sweep's method, seed and demonstration.
+        e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
+        e.method, e.randomization_seed = method, seed
+        e.demonstration = DemonstrationSource(teacher_seed=sweep.teacher_seed, unfinished=fraction)
+        if sweep.duration_s > 0:
+            e.simulation.duration_s = sweep.duration_s
+        e = validate(e)
         r = run_trial(e)
         row.update(success=r.success, reason=r.reason, duration_s=round(r.duration_s, 3),
                    peak_force_N=round(r.peak_force_N, 2), peak_torque_Nm=round(r.peak_torque_Nm, 3),
