@@ -30,6 +30,8 @@ KEYWAY_DEPTH = BLADE[2] + 0.0005
 PLUG_WALL = 0.004
 WARD_TOP, WARD_THICKNESS, WARD_WIDTH = 0.002, 0.002, 0.006   # below the plug's face
 OPEN_ANGLE = np.pi / 2
+FACE_HOLE = 0.0055                   # half-size of the housing face's hole: the key sweeps 5.1 mm
+FACE_THICKNESS = 0.004
 # Plug PD: holds the plug shut up to the effort limit while latched.
 PLUG_KP, PLUG_KD, PLUG_EFFORT = 20.0, 0.05, 2.0
 RETURN_SPRING = 0.08                 # Nm/rad while free: ~0.13 Nm at the open stop
@@ -59,6 +61,16 @@ class LockTask(Task):
         brass = np.array([0.8, 0.65, 0.25, 1.0])
         add_box(plant, housing, "housing", (0.05, 0.05, 0.035), (0, 0, -0.0185), props,
                 np.array([0.5, 0.5, 0.55, 0.4]), collide=False)
+        # The housing's face, flush with the plug's, around a hole the turning
+        # key sweeps freely: without it a key searching several millimetres
+        # off dropped beside the plug and read as found.
+        hole, outer = FACE_HOLE, 0.025
+        for sx_, sy_, cx, cy in ((outer - hole, 2 * outer, (outer + hole) / 2, 0),
+                                 (2 * hole, outer - hole, 0, (outer + hole) / 2)):
+            for s in (1, -1):
+                add_box(plant, housing, f"face_{'x' if cy == 0 else 'y'}{s:+d}",
+                        (sx_, sy_, FACE_THICKNESS), (s * cx, s * cy, -FACE_THICKNESS / 2), props,
+                        np.array([0.5, 0.5, 0.55, 0.4]))
         plug = plant.AddRigidBody("lock_plug", lock, SpatialInertia(
             0.2, np.zeros(3), UnitInertia.SolidCylinder(0.015, 0.03, [0, 0, 1])))
         joint = plant.AddJoint(RevoluteJoint("lock_plug", housing.body_frame(), plug.body_frame(),
