@@ -42,7 +42,7 @@ class Phase(NamedTuple):
     end_reason: EndReason = EndReason.NONE
     mark: float = math.nan       # when the forward DMP was first seen done
     searched: bool = False       # the spiral search has run
-    restart: bool = False        # this handover starts the next primitive after another
+    restart: bool = False        # this handover starts a primitive after another or the spiral
 
     def __deepcopy__(self, memo):
         # Drake clones abstract state by deepcopy twice a tick; an immutable
@@ -126,7 +126,9 @@ class SkillSupervisor(LeafSystem):
     and admittance_mode is RESET for that tick. A primitive ends stalled,
     its desired pose driven into the obstacle until the load stopped it
     (for the lock's insertion 0.5 x 20 N); carried over, that push loads
-    the next primitive (the key's turn read it as a 19 N axial load).
+    the next primitive (the key's turn read it as a 19 N axial load). The
+    same holds from the spiral search into a primitive: the search's found
+    pose is the measured one, and the correction of its press is reset.
     """
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
@@ -202,7 +204,8 @@ class SkillSupervisor(LeafSystem):
                      entry_time=t, handover=True, source=ph.source, pending_source=_SOURCE[mode],
                      rewind=ph.rewind, pending_rewind=ph.rewind if keeps_rewind else 0.0,
                      end_reason=reason, searched=ph.searched or mode == SkillMode.SPIRAL_SEARCH,
-                     restart=primitive and ph.mode == SkillMode.PRIMITIVE and index != ph.index)
+                     restart=primitive and (ph.mode == SkillMode.SPIRAL_SEARCH
+                                            or ph.mode == SkillMode.PRIMITIVE and index != ph.index))
 
     def _next(self, ph, context, t):
         """The next Phase, or None to stay."""

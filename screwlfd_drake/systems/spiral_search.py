@@ -89,6 +89,12 @@ class SpiralSearch(LeafSystem):
     it, found once termination_stable_samples consecutive samples are below.
     A push back above the termination force resumes the press, and at a
     sample the spiral where it stopped.
+    Once found, X_WE_desired is the measured pose of that tick: the press
+    ends there, and the first primitive, which latches this pose as its
+    start, starts from the current pose (the paper) instead of a desired
+    pose held pressed into the surface (a cell set straight into its bed
+    was pressed 4 mm into the floor, and the slide that followed dragged it
+    with the press on until the friction stalled it).
     `insertion_direction_W` None keeps the start orientation.
     """
 
@@ -114,9 +120,12 @@ class SpiralSearch(LeafSystem):
         self._offset = self.DeclareDiscreteState(3)
         self._status = self.DeclareDiscreteState(1)
         self._done = self.DeclareDiscreteState(1)
+        # The measured pose latched when found, R row-major (9), p (3).
+        self._found = self.DeclareDiscreteState(pose_to_vector(RigidTransform()))
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_pose,
-            {self.discrete_state_ticket(self._frame), self.discrete_state_ticket(self._offset)})
+            {self.discrete_state_ticket(self._frame), self.discrete_state_ticket(self._offset),
+             self.discrete_state_ticket(self._done), self.discrete_state_ticket(self._found)})
         self.DeclareStateOutputPort("offset_S", self._offset)
         self.DeclareStateOutputPort("status", self._status)
         self.DeclareStateOutputPort("done", self._done)
@@ -159,6 +168,8 @@ class SpiralSearch(LeafSystem):
             if stable >= c.termination_stable_samples:
                 state.get_mutable_vector(self._status).SetAtIndex(0, FOUND)
                 state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
+                state.get_mutable_vector(self._found).SetFromVector(
+                    pose_to_vector(self._measured.Eval(context)))
             elif stable == 0:
                 t_k = placed / c.rate_hz
                 radius = c.radial_rate_m_s * t_k
@@ -183,6 +194,10 @@ class SpiralSearch(LeafSystem):
         state.get_mutable_vector(self._done).SetAtIndex(0, 0.0)
 
     def _calc_pose(self, context, output):
+        if context.get_discrete_state(self._done).GetAtIndex(0) > 0.5:
+            found = context.get_discrete_state(self._found).get_value()
+            output.set_value(make_pose(found[:9].reshape(3, 3), found[9:12]))
+            return
         f = context.get_discrete_state(self._frame).get_value()
         offset = context.get_discrete_state(self._offset).get_value()
         R_WS = rotvec_matrix(f[12:15] * f[15]) @ f[:9].reshape(3, 3)

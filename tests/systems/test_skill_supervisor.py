@@ -75,8 +75,13 @@ def test_blocked_approach_runs_the_spiral_search_first():
     assert h.out("spiral_enable") == 1.0
     h.tick(2)
     assert h.out("pose_source") == PoseSource.SPIRAL
+    assert h.out("admittance_mode") == AdmittanceMode.ACTIVE  # the search keeps its press
     h.pulse("spiral_status", 1.0)
     assert h.mode() == SkillMode.PRIMITIVE
+    # The primitive starts from the current pose: the press's correction restarts at zero.
+    assert h.out("admittance_mode") == AdmittanceMode.RESET
+    h.tick()
+    assert h.out("admittance_mode") == AdmittanceMode.ACTIVE
 
 
 def test_exhausted_spiral_ends_the_skill():

@@ -146,3 +146,29 @@ def test_a_tool_going_in_without_a_push_is_a_drop():
     advance_ticks(simulator, 1)
     assert value(system, context, "status") == FOUND
     assert value(system, context, "offset_S")[2] == held
+
+
+def test_once_found_the_desired_pose_is_the_measured_one_without_the_press():
+    # The first primitive latches this pose as its start: it must start from
+    # the current pose, not from a desired pose pressed into the surface.
+    system, simulator, context = make(push_N=CONFIG.termination_force_N - 0.5)
+    advance_ticks(simulator, 1000 + 400)  # aligned; pressing on as nothing pushes back
+    below = pose(p=START.translation() + 1.01 * CONFIG.drop_travel_m * DOWN)
+    below.set_rotation(START.rotation())
+    system.GetInputPort("X_WE_measured").FixValue(context, below)
+    advance_ticks(simulator, 3000)
+    assert value(system, context, "status") == FOUND
+    assert value(system, context, "offset_S")[2] > 0  # the press was on until then
+    X = desired(system, context)
+    assert np.allclose(X.GetAsMatrix4(), below.GetAsMatrix4())
+    # The measured pose moving on does not move the found pose.
+    system.GetInputPort("X_WE_measured").FixValue(context, START)
+    advance_ticks(simulator, 10)
+    assert np.allclose(desired(system, context).GetAsMatrix4(), below.GetAsMatrix4())
+    # A new search starts from its start pose again.
+    system.GetInputPort("enable").FixValue(context, [0])
+    advance_ticks(simulator, 1)
+    system.GetInputPort("enable").FixValue(context, [1])
+    advance_ticks(simulator, 1)
+    assert value(system, context, "status") == SEARCHING
+    assert np.allclose(desired(system, context).GetAsMatrix4(), START.GetAsMatrix4())
