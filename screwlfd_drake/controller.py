@@ -62,10 +62,14 @@ def build_controller_for_skill(skill, direction, config=None):
     """
     config = ControllerConfig() if config is None else config
     if direction == "forward":
+        direction_W = insertion_direction_W(skill)
+        # No insertion along the tool axis: the search looks for the depth the
+        # demonstrated first primitive started at (SpiralSearch).
+        entrance_W = np.asarray(skill.contact_p, float) if direction_W is None else None
         return build_controller("forward", skill.primitives, skill.forward_dmp, config,
                                 needs_alignment=skill.needs_alignment,
-                                insertion_direction_W=insertion_direction_W(skill),
-                                approach_axis_E=skill.approach_axis_E)
+                                insertion_direction_W=direction_W,
+                                approach_axis_E=skill.approach_axis_E, entrance_point_W=entrance_W)
     return build_controller("reverse", skill.reverse_primitives(), skill.reverse_dmp, config)
 
 
@@ -91,7 +95,7 @@ def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD):
 
 
 def build_controller(direction, primitives, dmp, config=ControllerConfig(), needs_alignment=False,
-                     insertion_direction_W=None, approach_axis_E=None):
+                     insertion_direction_W=None, approach_axis_E=None, entrance_point_W=None):
     """The controller Diagram for one direction of a skill (ports in the module docstring).
 
     primitives: in execution order, `learning.screw_fit.Primitive`s (or
@@ -107,6 +111,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     onto before the spiral (None keeps its orientation).
     approach_axis_E: forward only, the EE axis of the guarded approach after
     the DMP ends (None: no guarded approach).
+    entrance_point_W: forward only, where the first primitive started in the
+    demonstration, for SpiralSearch (None: the search ends on a drop only).
     """
     if direction not in ("forward", "reverse"):
         raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -164,7 +170,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         b.ExportOutput(contact.GetOutputPort("contact"), "contact")
         wire(generator, "theta_measured", supervisor, "theta_measured")
         if needs_alignment or early_stall is not None:
-            spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt))
+            spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt,
+                                                            entrance_point_W))
             wrench_inputs.append((spiral, "wrench_E"))
             measured_inputs.append((spiral, "X_WE_measured"))
             b.Connect(selected, spiral.GetInputPort("X_WE_start"))

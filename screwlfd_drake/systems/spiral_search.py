@@ -96,10 +96,22 @@ class SpiralSearch(LeafSystem):
     was pressed 4 mm into the floor, and the slide that followed dragged it
     with the press on until the friction stalled it).
     `insertion_direction_W` None keeps the start orientation.
+
+    `entrance_point_W`, when given, is where the first primitive starts in
+    the demonstration (for a first primitive that is no insertion along the
+    approach axis, such as a slide after setting an object down, there is
+    no hole to drop into; what the search looks for is the depth the
+    primitive started at). A measured tool within drop_travel_m of that
+    depth along the approach axis counts as a drop, with or without a
+    push: an object set down straight where the demonstration set it needs
+    no search (pressing it on against the floor, no drop could come), and
+    one set down on a rim above finds it when it falls off.
     """
 
-    def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3):
+    def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3,
+                 entrance_point_W=None):
         super().__init__()
+        self._entrance = None if entrance_point_W is None else np.asarray(entrance_point_W, float)
         self._c = config
         self._dt = period_s
         self._direction = None if insertion_direction_W is None else np.asarray(insertion_direction_W, float)
@@ -159,12 +171,13 @@ class SpiralSearch(LeafSystem):
             axis = context.get_discrete_state(self._axis).get_value()
             advance = axis[:3] @ self._measured.Eval(context).translation() - axis[3]
             armed = float(push >= c.termination_force_N or advance >= c.drop_travel_m)
-        if not (armed and push < c.termination_force_N):
+        low = armed and push < c.termination_force_N or self._at_entrance_depth(context)
+        if not low:
             rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
                        c.press_max_speed_m_s)
             depth += rate * self._dt
         if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
-            stable = stable + 1 if armed and push < c.termination_force_N else 0
+            stable = stable + 1 if low else 0
             if stable >= c.termination_stable_samples:
                 state.get_mutable_vector(self._status).SetAtIndex(0, FOUND)
                 state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
@@ -181,6 +194,12 @@ class SpiralSearch(LeafSystem):
                     placed += 1
         state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
         state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable, armed])
+
+    def _at_entrance_depth(self, context):
+        if self._entrance is None:
+            return False
+        z_S = context.get_discrete_state(self._axis).get_value()[:3]
+        return z_S @ (self._measured.Eval(context).translation() - self._entrance) >= -self._c.drop_travel_m
 
     def _begin(self, context, state):
         X = self._start.Eval(context)

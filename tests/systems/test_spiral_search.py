@@ -34,8 +34,8 @@ def test_realignment_is_the_smallest_turn(rpy):
     assert angle == pytest.approx(math.acos(np.clip(R0[2, 2], -1, 1)), abs=1e-9)
 
 
-def make(push_N, config=CONFIG):
-    system = SpiralSearch(config, insertion_direction_W=DOWN)
+def make(push_N, config=CONFIG, entrance_point_W=None):
+    system = SpiralSearch(config, insertion_direction_W=DOWN, entrance_point_W=entrance_point_W)
     simulator, context = simulator_for(system)
     system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -push_N)))
     system.GetInputPort("X_WE_start").FixValue(context, START)
@@ -172,3 +172,25 @@ def test_once_found_the_desired_pose_is_the_measured_one_without_the_press():
     advance_ticks(simulator, 1)
     assert value(system, context, "status") == SEARCHING
     assert np.allclose(desired(system, context).GetAsMatrix4(), START.GetAsMatrix4())
+
+
+@pytest.mark.parametrize("below_m", [0.0, 0.9 * CONFIG.drop_travel_m])
+def test_a_tool_standing_at_the_demonstrated_entrance_depth_needs_no_search(below_m):
+    # Pressed onto a floor at the depth the demonstration's first primitive
+    # started at (here the start pose): the full push never drops, yet the
+    # object is where it was set down; the samples count it, no press builds.
+    entrance = START.translation() + below_m * DOWN
+    system, simulator, context = make(push_N=CONFIG.press_force_N + 1.0, entrance_point_W=entrance)
+    advance_ticks(simulator, 1000 + 2500)
+    assert value(system, context, "status") == FOUND
+    assert value(system, context, "offset_S") == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
+
+
+def test_a_tool_held_above_the_demonstrated_entrance_depth_searches_on():
+    # Set down on a rim 1.1 drop_travel above the demonstrated depth: search
+    # and press as without an entrance point.
+    entrance = START.translation() + 1.1 * CONFIG.drop_travel_m * DOWN
+    system, simulator, context = make(push_N=CONFIG.press_force_N, entrance_point_W=entrance)
+    advance_ticks(simulator, 1000 + 5000)
+    assert value(system, context, "status") == SEARCHING
+    assert np.linalg.norm(value(system, context, "offset_S")[:2]) > 0
