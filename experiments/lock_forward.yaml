@@ -9,4 +9,5 @@ demonstration:
   unfinished: 1.0
 randomization_seed: 1
 simulation:
-  duration_s: 60
+  # Room for the whole spiral search (15 mm at 0.125 mm/s: 120 s) and the skill.
+  duration_s: 150
