@@ -78,11 +78,13 @@ class SpiralSearch(LeafSystem):
     at search time t_k = k / rate_hz lies at radius radial_rate t_k and
     angle angular_rate t_k. Meanwhile `depth` is an integral force loop that
     keeps the axial push (-fz) at press_force_N. Once the push has reached
-    termination_force_N, or the measured tool has advanced drop_travel_m
+    press_force_N, or the measured tool has advanced drop_travel_m
     along the axis since the alignment (no surface holds it: the peg is
     going in, as when the hole was found before the search began), a push
     below the termination force is a drop (before either, the press is still
-    building up and it says nothing): the peg has started to drop in, so the depth
+    building up and it says nothing; armed at the termination force
+    itself, the admittance's own yield against the held depth settled the
+    push 0.15 N below it, a drop on a rim it never left): the peg has started to drop in, so the depth
     holds on every tick the push stays below (pressing on would carry the
     peg into the hole at the loop's speed cap, which is the primitive's
     job), and the spiral stops at the next sample; the next samples check
@@ -122,7 +124,7 @@ class SpiralSearch(LeafSystem):
         self._measured = self.DeclareAbstractInputPort("X_WE_measured", AbstractValue.Make(RigidTransform()))
         self._enable = self.DeclareVectorInputPort("enable", 1)
         # [running, ticks since start, spiral samples placed, stable samples,
-        #  armed (the push has reached termination_force_N or the tool has
+        #  armed (the push has reached press_force_N or the tool has
         #  advanced drop_travel_m: a low push is a drop from then on)]
         self._clock = self.DeclareDiscreteState(5)
         # [approach axis z_S in W (3), measured position along it at the end of the alignment]
@@ -170,7 +172,7 @@ class SpiralSearch(LeafSystem):
         if not armed:
             axis = context.get_discrete_state(self._axis).get_value()
             advance = axis[:3] @ self._measured.Eval(context).translation() - axis[3]
-            armed = float(push >= c.termination_force_N or advance >= c.drop_travel_m)
+            armed = float(push >= c.press_force_N or advance >= c.drop_travel_m)
         low = armed and push < c.termination_force_N or self._at_entrance_depth(context)
         if not low:
             rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),

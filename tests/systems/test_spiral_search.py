@@ -194,3 +194,15 @@ def test_a_tool_held_above_the_demonstrated_entrance_depth_searches_on():
     advance_ticks(simulator, 1000 + 5000)
     assert value(system, context, "status") == SEARCHING
     assert np.linalg.norm(value(system, context, "offset_S")[:2]) > 0
+
+
+def test_a_push_that_settles_just_below_the_termination_force_is_no_drop():
+    # Armed at the termination force itself, the admittance yielding against
+    # the held depth settled the push at 3.85 N on a rim the cell never
+    # left (battery, seed 3): only a fall from the full press is a drop.
+    system, simulator, context = make(push_N=CONFIG.termination_force_N)
+    advance_ticks(simulator, 1000 + 1)
+    system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -(CONFIG.termination_force_N - 0.15))))
+    advance_ticks(simulator, 5000)
+    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "offset_S")[2] > 0  # pressing on towards the full press
