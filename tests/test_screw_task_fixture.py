@@ -143,6 +143,7 @@ def test_thread_engagement_scales_the_play_springs_by_the_desired_state():
     start = fixture.thread.position_start()
     system = ThreadEngagement(plant, [fixture.thread], [PdControllerGains(p=0.0, d=0.2)], [True],
                               [0.002], lambda x: fixture.engagement(x[start]))
+    assert system.GetOutputPort("actuation").size() == 1
     context = system.CreateDefaultContext()
     context.SetDiscreteState([0.4])        # the last step's speed
     u = 2 * 0.5 - 0.4 - 0.002 / 0.2 * 0.5  # predicted from the last two, less the drag
@@ -151,8 +152,28 @@ def test_thread_engagement_scales_the_play_springs_by_the_desired_state():
         q = fixture.loose_angle - past_the_end
         x[start], x[plant.num_positions() + fixture.thread.velocity_start()] = q, 0.5
         system.get_input_port().FixValue(context, x)
-        np.testing.assert_allclose(system.get_output_port().Eval(context),
+        np.testing.assert_allclose(system.GetOutputPort("desired_state").Eval(context),
                                    [(1 - a) * (q + 1e-3 * u), (1 - a) * u])
+
+
+def test_thread_engagement_releases_the_joint_friction_by_actuation():
+    from screwlfd_drake.fixtures.screw import RELEASE_FADE_RAD
+    from screwlfd_drake.fixtures.thread_engagement import ThreadEngagement
+    plant = MultibodyPlant(0.001)
+    fixture = add_screw_fixture(plant, threads_remaining=2.0)
+    plant.Finalize()
+    start = fixture.thread.position_start()
+    system = ThreadEngagement(plant, [fixture.thread], [None], [False], [0.0],
+                              lambda x: fixture.engagement(x[start]), friction=(0, 0.2, 0.0002))
+    context = system.CreateDefaultContext()
+    for past_the_end, a in [(-RELEASE_FADE_RAD, 1.0), (1.0, 0.0), (-0.5 * RELEASE_FADE_RAD, 0.5)]:
+        x = np.zeros(plant.num_multibody_states())
+        x[start] = fixture.loose_angle - past_the_end
+        x[plant.num_positions() + fixture.thread.velocity_start()] = -0.3
+        system.get_input_port().FixValue(context, x)
+        np.testing.assert_allclose(system.GetOutputPort("actuation").Eval(context),
+                                   [(1 - a) * (0.2 - 0.0002) * -0.3])
+        np.testing.assert_array_equal(system.GetOutputPort("desired_state").Eval(context), [0, 0])
 
 
 def test_rigid_and_compliant_threads_differ_only_past_the_last_thread():
