@@ -4,9 +4,11 @@ the seeded fixture error of randomization seed 1 (the bed 1.6 mm off across
 the cavity, which has 0.5 mm side clearance: the forward skill sets the cell
 down on the side wall's rim and finds the cavity by the spiral search).
 
-Known failures would be marked `xfail(strict=True)` with the measured
-reason, so that they fail the suite as soon as they start passing (issue 5);
-all four pass now.
+Known failures are marked `xfail(strict=True)` with the measured reason,
+so that they fail the suite as soon as they start passing (issue 5): all
+four pass at seed 1. Forward from the complete demonstration also runs at
+randomization seeds 0, 2, 3 and 4, whose bed errors differ (the cell lands
+straight in at 0, 2 and 4; on a rim at 1 and 3).
 """
 
 import pytest
@@ -26,3 +28,16 @@ def test_battery_trial(direction, unfinished):
     # after 18 of its demonstrated 27 mm, as the tilt before it went further
     # (56 deg) than demonstrated (16 deg).
     check(result, unfinished if direction == "forward" else 1.0)
+
+
+SEED_3 = pytest.mark.xfail(strict=True, reason=(
+    "measured: the bed is 4.1 mm off along and 5.1 mm across the cavity (the largest "
+    "error of seeds 0-4); the cell pressed on the side wall's rim for 24 s, fell off it "
+    "2.6 mm to +y and was found at the demonstrated depth, then slid 38 mm (27 "
+    "demonstrated), tilted 26 deg and seated 10.5 mm: completed but task not done"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 2, pytest.param(3, marks=SEED_3), 4])
+def test_battery_forward_at_other_seeds(seed):
+    check(run_trial(experiment("battery", "forward", 1.0, seed)), 1.0)
