@@ -84,6 +84,27 @@ def test_screw_reverse_releases_once_the_last_thread_lets_go(screw_skill, monkey
     assert result.reason == "completed" and result.duration_s < 5.0
 
 
+def test_screw_forward_stalls_at_the_tightening_stop(screw_skill, monkeypatch):
+    # Started 0.15 turns from the stop: the stop must hold the screw firmly
+    # enough for progress to stall (a PD damper as thread friction, or a
+    # light nut, let it creep through at ~0.03 rad/s and the trial timed out).
+    from screwlfd_drake import tasks
+    from screwlfd_drake.tasks.base import Task
+    from screwlfd_drake.tasks.screw import ScrewTask
+
+    class NearTheStop(ScrewTask):
+        def randomize(self, rng):
+            X_WO = Task.randomize(self, rng)
+            self.threads_remaining = 0.15
+            return X_WO
+    monkeypatch.setattr(tasks, "make_task", lambda name: NearTheStop())
+    e = experiment("screw", "forward")
+    e.simulation.duration_s = 8.0
+    result = run_trial(e, screw_skill)
+    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
+    assert result.duration_s < 6.0
+
+
 def turned(result):
     """The screw's accumulated progress: theta restarts at every regrasp, so
     sum each grasped segment's peak."""
@@ -100,15 +121,8 @@ def check_screw(result, unfinished):
         assert turned(result) > result.theta_demonstrated[0]
 
 
-_SCREW_REVERSE = (
-    "backs out to the final thread (4.0 turns, 16 regrasps, ~152 s) but ends "
-    "STALLED, not released: the fixture's loose end is a hard joint limit and the thread keeps "
-    "the screw upright there, so the release probe never reads a free screw")
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("direction", [
-    "forward", pytest.param("reverse", marks=pytest.mark.xfail(strict=True, reason=_SCREW_REVERSE))])
+@pytest.mark.parametrize("direction", ["forward", "reverse"])
 @pytest.mark.parametrize("unfinished", [1.0, 0.6])
 def test_screw_trial(direction, unfinished):
     check_screw(run_trial(experiment("screw", direction, unfinished)), unfinished)
