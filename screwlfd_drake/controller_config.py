@@ -91,19 +91,21 @@ class WrenchLimits:
 @dataclass
 class ReleaseProbingConfig:
     # All ours: the paper says "every short period", "small circular dither".
-    period_s: float = 1.0          # one probe starts every period ...
-    window_s: float = 0.5          # ... and dithers this long
+    period_s: float = 1.5          # one probe starts every period ...
+    window_s: float = 1.0          # ... and dithers this long (one turn)
     # The dither circle passes through the nominal pose, so it reaches 2 r
     # from it. The 6D admittance's lateral stiffness (K = 1000 N/m) caps the
     # force a blocked dither builds at about K x (2 r - clearance): 2.5 N for
     # r = 1.5 mm in a 0.5 mm gap, L = 0.25 with kF_perp = 0.1, while a free
-    # tool reads L ~ 0; the threshold sits between. Measured on the simulated
-    # peg (seed 1): a probe in the hole reads median |L| 0.29-0.42, a free one
-    # 0.07, not 0: the wrist sensor also feels the hand's inertia under the
-    # dither (r (2 pi f)^2 = 0.95 m/s^2 at 4 Hz); at 2 Hz the free probe
-    # reads 0.02-0.03 and the blocked one 0.24-0.41.
+    # tool reads L ~ 0; the threshold sits between. The dither is slow, one
+    # turn a second, because the wrist sensor also feels the hand's own
+    # inertia (~0.8 kg) under it, r (2 pi f)^2: at 4 Hz (0.95 m/s^2) a free
+    # probe read 0.07 on the peg (kF_perp 0.1), 0.7 on the battery (kF_perp
+    # 1) and 0.099-0.113 on the free screw (kT_par 30 amplifies the hand's
+    # wobble), against the 0.1 threshold; at 1 Hz the free battery and screw
+    # read 0.05 and 0.013, while a blocked peg still reads 0.24-0.41 (2 Hz).
     radius_m: float = 0.0015
-    frequency_hz: float = 4.0      # dither revolutions per second
+    frequency_hz: float = 1.0      # dither revolutions per second
     load_threshold: float = 0.1    # released when median |L| over a window is below
 
 
