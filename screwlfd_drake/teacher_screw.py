@@ -147,9 +147,15 @@ def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None):
 
     The block is at its nominal pose, as for the station's other teachers;
     the seed varies the person (angles, timing, tremor).
+
+    The teacher turns the rigid thread (no play): the scripted hand is stiff,
+    and in series with the thread's play the grasp gave along the axis under
+    the press (the hand sank 1.6 mm at 3.6 N) and the stitched pitch came
+    out 1.466 mm/rev, 17% over the thread's (measured; cause not pinned
+    down). The bundled demonstrations were recorded on the rigid thread too.
     """
     rng = np.random.default_rng(seed)
-    task = ScrewTask(threads_remaining=threads)
+    task = ScrewTask(threads_remaining=threads, thread_play=False)
     X_WO = task.default_object_pose()
     phases = plan(rng, threads)
     script = ScrewScript(phases, task, X_WO, rng, threads)

@@ -90,7 +90,7 @@ def check_demo(task_name, demo, report):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["peg", "lock"])
-def test_full_demonstration(name, tmp_path):
+def test_full_demonstration(name, tmp_path, meshcat_allowed):
     demo, report = record_demonstration(name, seed=7, html=tmp_path / "replay.html")
     check_demo(name, demo, report)
     html = (tmp_path / "replay.html").read_text()

@@ -1,21 +1,11 @@
 """The screw demonstration: regrasps, tightens, and stitches into the thread's pitch."""
 
-import os
-
 import numpy as np
 import pytest
 
 from screwlfd_drake import geometry
 from screwlfd_drake.demonstration_editing import stitch_regrasps
 from screwlfd_drake.teacher_screw import SNUG_DEG, TURN_DEG, demonstrate_screw, plan
-
-
-@pytest.fixture
-def meshcat_allowed(monkeypatch):
-    """A localhost Meshcat for the replay: under DRAKE_ALLOW_NETWORK=none (CI)
-    allow only `meshcat`, so that package downloads stay disabled."""
-    if os.environ.get("DRAKE_ALLOW_NETWORK") == "none":
-        monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "meshcat")
 
 
 def _stitched_turns_and_pitch(demo):

@@ -39,9 +39,13 @@ class ScrewTask(Task):
     # Trials start grasped on the pre-inserted screw, in the contact phase.
     starts_in_contact = True
 
-    def __init__(self, threads_remaining=DEMO_THREADS, reverse_threads_remaining=0.0):
+    def __init__(self, threads_remaining=DEMO_THREADS, reverse_threads_remaining=0.0,
+                 thread_play=True):
+        """thread_play False: the rigid thread (loose end a hard stop), on which
+        the teacher demonstrates (see teacher_screw.demonstrate_screw)."""
         self.threads_remaining = float(threads_remaining)
         self.reverse_threads_remaining = float(reverse_threads_remaining)
+        self.thread_play = bool(thread_play)
 
     def randomize(self, rng):
         """The true block pose, and threads remaining drawn from the evaluation range."""
@@ -49,12 +53,13 @@ class ScrewTask(Task):
         return super().randomize(rng)
 
     def add_to_plant(self, plant, X_WO, props=None):
-        self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining,
-                                         ENGAGED_TURNS, compliance=ThreadCompliance())
+        self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining, ENGAGED_TURNS,
+                                         compliance=ThreadCompliance() if self.thread_play else None)
 
     def add_systems(self, builder, plant):
         """The thread's play springs (fixtures/screw.ThreadCompliance), let go past the last thread."""
-        self.fixture.add_engagement(builder, plant)
+        if self.thread_play:
+            self.fixture.add_engagement(builder, plant)
 
     def held_bodies(self, plant):
         return [plant.GetBodyByName("screw")]
