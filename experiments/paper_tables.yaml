@@ -8,7 +8,7 @@ methods: [ours, dmp, dmp_admittance, dmp_twist_admittance]
 tasks: [peg, battery, lock, screw]
 directions: [forward, reverse]
 demonstrations: [complete, unfinished]
-unfinished_fraction: {peg: 0.6, lock: 0.8, battery: 0.8, screw: 0.5}
+unfinished_fraction: {peg: 0.6, lock: 0.6, battery: 0.8, screw: 0.6}
 trials_per_cell: 5
 first_seed: 1
 teacher_seed: 0

@@ -33,10 +33,12 @@ class TrialSweep:
     directions: List[str] = field(default_factory=lambda: list(DIRECTIONS))
     demonstrations: List[str] = field(default_factory=lambda: list(DEMONSTRATIONS))
     # Fraction of the contact phase an unfinished demonstration keeps, per
-    # task: each task-critical phase must be partly observed (the paper), and
-    # the lock's turn starts at 54-62% of its contact phase.
+    # task: each task-critical phase must be partly observed (the paper); the
+    # same fractions as the trial tests (tests/test_trials*.py). The lock's
+    # 60% holds part of the turn (0.61 of 1.62 rad), the battery's 80% part
+    # of the seat.
     unfinished_fraction: Dict[str, float] = field(default_factory=lambda: {
-        "peg": 0.6, "lock": 0.8, "battery": 0.8, "screw": 0.5})
+        "peg": 0.6, "lock": 0.6, "battery": 0.8, "screw": 0.6})
     trials_per_cell: int = 5
     first_seed: int = 1
     teacher_seed: int = 0
