@@ -84,7 +84,8 @@ class SpiralSearch(LeafSystem):
     below the termination force is a drop (before either, the press is still
     building up and it says nothing; armed at the termination force
     itself, the admittance's own yield against the held depth settled the
-    push 0.15 N below it, a drop on a rim it never left): the peg has started to drop in, so the depth
+    push 0.15 N below it, a drop on a rim it never left): the peg has
+    started to drop in, so the depth
     holds on every tick the push stays below (pressing on would carry the
     peg into the hole at the loop's speed cap, which is the primitive's
     job), and the spiral stops at the next sample; the next samples check
