@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 
-from screwlfd_drake.demonstration import save_demonstration
+from screwlfd_drake.demonstrations.demonstration import save_demonstration
 from screwlfd_drake.learning.synthetic import (Motion, make_demonstration,
                                                random_demonstration)
 from screwlfd_drake.paths import DATA_DIR

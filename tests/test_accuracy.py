@@ -16,7 +16,7 @@ import pytest
 
 from screwlfd_drake.learning.skill import learn
 from screwlfd_drake.learning.synthetic import random_demonstration
-from screwlfd_drake.metrics import BoundaryMatch, score_segmentation
+from screwlfd_drake.evaluation.metrics import BoundaryMatch, score_segmentation
 
 import os
 NUM_SEQUENCES = int(os.environ.get("SCREWLFD_ACCURACY_SEQUENCES", "50"))

@@ -93,7 +93,7 @@ def test_dmp_baseline_controller_follows_its_dmp_in_free_air():
     ends where its DMP ends."""
     from pydrake.systems.framework import DiagramBuilder
     from screwlfd_drake.baselines.dmp_controller import build_dmp_controller
-    from screwlfd_drake.controller_config import controller_config_for_task
+    from screwlfd_drake.controller.config import controller_config_for_task
     from screwlfd_drake.learning.config import LearningConfig
     from screwlfd_drake.learning.dmp import CartesianDmp
 

@@ -9,7 +9,7 @@ from screwlfd_drake.baselines import segmentation_hgs as hgs
 from screwlfd_drake.baselines import segmentation_kts as kts
 from screwlfd_drake.baselines.segmentation_pipeline import frame_indices, frames_to_pose_segments
 from screwlfd_drake.learning.synthetic import Motion, make_demonstration
-from screwlfd_drake.metrics import score_segmentation
+from screwlfd_drake.evaluation.metrics import score_segmentation
 
 BASELINES = {"hgs": hgs, "kts": kts, "awe": awe}
 
@@ -127,6 +127,6 @@ def test_baseline_segment_partitions_raw_poses(name, translation_then_rotation):
 
 @pytest.mark.parametrize("name", sorted(BASELINES))
 def test_baseline_is_registered_for_the_segment_command(name):
-    from screwlfd_drake.commands.segment import method
+    from screwlfd_drake.baselines.methods import segmentation_method as method
 
     assert method(name) is BASELINES[name].segment_demonstration

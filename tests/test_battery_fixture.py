@@ -7,8 +7,8 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import ForceElementIndex, PrismaticSpring
 from pydrake.systems.framework import DiagramBuilder
 
-from screwlfd_drake.fixtures.battery import GEOMETRY, X_FB_seated, add_battery_fixture
-from screwlfd_drake.fixtures.stand_scenarios import X_FB_pivot, run_battery_on_stand
+from screwlfd_drake.tasks.battery_fixture import GEOMETRY, X_FB_seated, add_battery_fixture
+from screwlfd_drake.tasks.stand_scenarios import X_FB_pivot, run_battery_on_stand
 
 X_WF = RigidTransform(RotationMatrix.MakeZRotation(0.3), [0.4, -0.1, 0.05])
 

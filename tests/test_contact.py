@@ -3,7 +3,7 @@ import pytest
 
 from screwlfd_drake import geometry as g
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.learning.contact import (alignment_check, contact_onset_index,
+from screwlfd_drake.demonstrations.contact import (alignment_check, contact_onset_index,
                                              last_contact_index)
 
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from screwlfd_drake import geometry
-from screwlfd_drake.demonstration import (Demonstration, load_demonstration, save_demonstration, validate)
-from screwlfd_drake.demonstration_editing import resample, stitch_regrasps, truncate
+from screwlfd_drake.demonstrations.demonstration import (Demonstration, load_demonstration, save_demonstration, validate)
+from screwlfd_drake.demonstrations.editing import resample, stitch_regrasps, truncate
 from screwlfd_drake.errors import UserError
 
 

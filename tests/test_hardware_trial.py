@@ -7,8 +7,9 @@ import numpy as np
 from pydrake.lcm import DrakeLcm
 
 from drake import lcmt_panda_status
-from screwlfd_drake.experiment_config import DemonstrationSource, Experiment, SimulationSettings
-from screwlfd_drake.hardware_trial import run_hardware_trial, wait_for_joint_positions
+from screwlfd_drake.trial.scenario import DemonstrationSource, SimulationSettings, make_experiment
+from screwlfd_drake.trial.run import run_hardware_trial
+from screwlfd_drake.station.make_station import wait_for_joint_positions
 from screwlfd_drake.station.ik import solve_ik
 from screwlfd_drake.station.panda import Q_HOME, make_control_plant
 
@@ -42,10 +43,10 @@ def test_forward_free_space_on_the_loopback_robot_moves_it_along_the_dmp():
     """In free air the loopback robot never touches anything, so the forward skill
     runs its DMP to the end and ends without contact: the pipeline and the
     hardware ports work end to end, and the robot went where the DMP said."""
-    from screwlfd_drake.experiment import learn_experiment_skill
-    e = Experiment(task="peg", direction="forward",
-                   demonstration=DemonstrationSource(teacher_seed=0),
-                   simulation=SimulationSettings(duration_s=15.0, log_period_s=0.01))
+    from screwlfd_drake.trial.skill_source import learn_experiment_skill
+    e = make_experiment(task="peg", direction="forward", simulated=False,
+                        demonstration=DemonstrationSource(teacher_seed=0),
+                        simulation=SimulationSettings(duration_s=15.0, log_period_s=0.01))
     skill = learn_experiment_skill(e)
     plant, frame_E = make_control_plant()
     # The robot stands where the demonstration started.

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from screwlfd_drake.cli import main
-from screwlfd_drake.demonstration import save_demonstration
+from screwlfd_drake.demonstrations.demonstration import save_demonstration
 from screwlfd_drake.learning.synthetic import random_demonstration
 from screwlfd_drake.paths import DATA_DIR
 

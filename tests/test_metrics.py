@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from screwlfd_drake.metrics import (boundary_f1, count_error, labels_from_boundaries,
+from screwlfd_drake.evaluation.metrics import (boundary_f1, count_error, labels_from_boundaries,
                                     match_boundaries, score_segmentation,
                                     variation_of_information)
 

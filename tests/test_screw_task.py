@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from screwlfd_drake.fixtures.demo_recorder import set_start_state
+from screwlfd_drake.teacher.recorder import set_start_state
 from screwlfd_drake.station.sim_station import build_sim_station
 from screwlfd_drake.tasks.screw import GRASP_STEP_DEG, ScrewTask
 

@@ -5,9 +5,9 @@ import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 
-from screwlfd_drake.fixtures.screw import (HOLE_SIDE, PITCH_M, SHANK_RADIUS,
+from screwlfd_drake.tasks.screw_fixture import (HOLE_SIDE, PITCH_M, SHANK_RADIUS,
                                            TIGHT_TOLERANCE_RAD, add_screw_fixture)
-from screwlfd_drake.fixtures.stand_scenarios import run_screw_on_stand
+from screwlfd_drake.tasks.stand_scenarios import run_screw_on_stand
 
 
 @pytest.fixture(scope="module")
@@ -82,7 +82,7 @@ def _compliant_on_its_own(threads_remaining, force_W=(0, 0, 0), torque_W=(0, 0, 
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantValueSource
 
-    from screwlfd_drake.fixtures.screw import ThreadCompliance
+    from screwlfd_drake.tasks.screw_fixture import ThreadCompliance
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=1e-3), builder)
     fixture = add_screw_fixture(plant, threads_remaining=threads_remaining,
@@ -135,8 +135,8 @@ def test_past_the_last_thread_the_screw_turns_freely_and_rests_on_the_crest():
 def test_thread_engagement_scales_the_play_springs_by_the_desired_state():
     from pydrake.multibody.tree import PdControllerGains
 
-    from screwlfd_drake.fixtures.screw import RELEASE_FADE_RAD
-    from screwlfd_drake.fixtures.thread_engagement import ThreadEngagement
+    from screwlfd_drake.tasks.screw_fixture import RELEASE_FADE_RAD
+    from screwlfd_drake.tasks.thread_engagement import ThreadEngagement
     plant = MultibodyPlant(0.001)
     fixture = add_screw_fixture(plant, threads_remaining=2.0)
     plant.Finalize()
@@ -157,8 +157,8 @@ def test_thread_engagement_scales_the_play_springs_by_the_desired_state():
 
 
 def test_thread_engagement_releases_the_joint_friction_by_actuation():
-    from screwlfd_drake.fixtures.screw import RELEASE_FADE_RAD
-    from screwlfd_drake.fixtures.thread_engagement import ThreadEngagement
+    from screwlfd_drake.tasks.screw_fixture import RELEASE_FADE_RAD
+    from screwlfd_drake.tasks.thread_engagement import ThreadEngagement
     plant = MultibodyPlant(0.001)
     fixture = add_screw_fixture(plant, threads_remaining=2.0)
     plant.Finalize()
@@ -177,7 +177,7 @@ def test_thread_engagement_releases_the_joint_friction_by_actuation():
 
 
 def test_rigid_and_compliant_threads_differ_only_past_the_last_thread():
-    from screwlfd_drake.fixtures.screw import RELEASE_FADE_RAD, ThreadCompliance
+    from screwlfd_drake.tasks.screw_fixture import RELEASE_FADE_RAD, ThreadCompliance
     plant = MultibodyPlant(0.001)
     fixture = add_screw_fixture(plant, threads_remaining=2.0, compliance=ThreadCompliance())
     plant.Finalize()

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from screwlfd_drake.demonstration import validate
+from screwlfd_drake.demonstrations.demonstration import validate
 from screwlfd_drake.learning import direction_features as df
 from screwlfd_drake.learning import segmentation as sg
 from screwlfd_drake.learning.config import SegmentationConfig

@@ -6,7 +6,7 @@ import io
 import numpy as np
 import pytest
 
-from screwlfd_drake import segmentation_eval as ev
+from screwlfd_drake.evaluation import segmentation as ev
 from screwlfd_drake.errors import UserError
 
 
@@ -42,7 +42,7 @@ def test_score_of_a_perfect_segmentation():
     demo = ev.load_task_demo("lock", 0)
 
     def truth(d):
-        from screwlfd_drake.demonstration_editing import contact_phase
+        from screwlfd_drake.demonstrations.editing import contact_phase
         from screwlfd_drake.learning.segmentation import Segmentation
 
         onset, end = contact_phase(d)
@@ -99,7 +99,7 @@ def test_synthetic_task_has_ground_truth():
 
 
 def test_hyperparameter_choice_is_best_f1_then_lowest_vi(monkeypatch):
-    from screwlfd_drake.demonstration_editing import contact_phase
+    from screwlfd_drake.demonstrations.editing import contact_phase
     from screwlfd_drake.learning.segmentation import Segmentation
 
     def shifted(shift):

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 import yaml
 
-from screwlfd_drake.demonstration import validate
-from screwlfd_drake.demonstration_editing import resample
+from screwlfd_drake.demonstrations.demonstration import validate
+from screwlfd_drake.demonstrations.editing import resample
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
 from screwlfd_drake.learning.skill import dumps_skill, learn, load_skill, save_skill
@@ -121,7 +121,7 @@ def test_a_contact_phase_without_motion_gives_no_primitive():
 
 
 def test_a_demonstration_starting_in_contact_has_no_dmp():
-    from screwlfd_drake.demonstration_editing import slice_demo
+    from screwlfd_drake.demonstrations.editing import slice_demo
 
     demo, truth = random_demonstration(0)
     skill = learn(validate(slice_demo(demo, truth.contact_onset, demo.num_samples)))

@@ -121,7 +121,7 @@ def test_hardware_station_over_lcm_loopback():
     from screwlfd_drake.tasks.base import X_E_down
 
     lcm = DrakeLcm("memq://")
-    c = HardwareStationConfig()
+    c = HardwareStationConfig(wait_for_first_message_s=0.0)  # this test publishes later
     b = DiagramBuilder()
     b.AddSystem(LcmInterfaceSystem(lcm))
     hw = b.AddSystem(build_hardware_station(lcm, c))

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
-from screwlfd_drake.demonstration import load_demonstration
+from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.station.sim_station import make_simulator
 from screwlfd_drake.tasks import make_task
-from screwlfd_drake.teacher import build_teacher_diagram, record_demonstration
+from screwlfd_drake.teacher.demonstrate import build_teacher_diagram, record_demonstration
 from screwlfd_drake.teacher.hand import TeacherHand
 from screwlfd_drake.teacher.motion import Tremor, skewed_progress
 from screwlfd_drake.teacher.script import CONTACT_N, Phase
@@ -128,7 +128,7 @@ def test_bundled_lock_demonstration_learns_a_blocked_straight_insertion_and_a_tu
     # corner (flagged, so execution searches), it shifts onto the axis by
     # under a millimetre (the insertion's fitted axis stays near the
     # keyway's), and 60 % of its contact phase already holds part of the turn.
-    from screwlfd_drake.demonstration_editing import truncate
+    from screwlfd_drake.demonstrations.editing import truncate
     from screwlfd_drake.learning.skill import learn
     demo = load_demonstration(DATA_DIR / "lock_0.npz")
     skill = learn(demo)

@@ -5,9 +5,9 @@ import os
 import numpy as np
 import pytest
 
-from screwlfd_drake.demonstration import load_demonstration
+from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.paths import DATA_DIR
-from screwlfd_drake.teacher_battery import demonstrate_battery, spring_compression_during_demo
+from screwlfd_drake.teacher.battery import demonstrate_battery, spring_compression_during_demo
 
 
 @pytest.fixture

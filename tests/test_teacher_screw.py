@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from screwlfd_drake import geometry
-from screwlfd_drake.demonstration_editing import stitch_regrasps
-from screwlfd_drake.teacher_screw import SNUG_DEG, TURN_DEG, demonstrate_screw, plan
+from screwlfd_drake.demonstrations.editing import stitch_regrasps
+from screwlfd_drake.teacher.screw import SNUG_DEG, TURN_DEG, demonstrate_screw, plan
 
 
 def _stitched_turns_and_pitch(demo):
@@ -59,7 +59,7 @@ def test_screw_demonstration_tightens_and_stitches_to_the_pitch():
 
 @pytest.mark.parametrize("seed", range(5))
 def test_bundled_screw_demonstrations_stitch_to_the_pitch(seed):
-    from screwlfd_drake.demonstration import load_demonstration
+    from screwlfd_drake.demonstrations.demonstration import load_demonstration
     from screwlfd_drake.paths import DATA_DIR
     demo = load_demonstration(DATA_DIR / f"screw_{seed}.npz")
     intervals = demo.grasp_intervals()

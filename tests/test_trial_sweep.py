@@ -1,7 +1,7 @@
 import pytest
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.trial_sweep import TrialSweep, cells, check, report_files, table
+from screwlfd_drake.evaluation.trials import TrialSweep, cells, check, report_files, table
 
 
 def _rows(sweep, succeed):
@@ -45,7 +45,7 @@ def test_bad_sweeps_name_the_field(changes, message):
 
 def test_progress_reached_adds_up_the_grasps_of_a_regrasped_primitive():
     import numpy as np
-    from screwlfd_drake.experiment import _progress_reached
+    from screwlfd_drake.trial.result import progress_reached as _progress_reached
     from screwlfd_drake.systems.modes import SkillMode
     P, O = int(SkillMode.PRIMITIVE), int(SkillMode.REGRASP_OPEN)
     mode = np.array([P, P, P, O, O, P, P, P])

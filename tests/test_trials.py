@@ -15,7 +15,7 @@ with the fix (issue 5).
 
 import pytest
 
-from screwlfd_drake.experiment import run_trial
+from screwlfd_drake.trial.run import run_trial
 from tests.trial_helpers import check, experiment
 
 

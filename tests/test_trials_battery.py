@@ -13,7 +13,7 @@ straight in at 0, 2 and 4; on a rim at 1 and 3).
 
 import pytest
 
-from screwlfd_drake.experiment import run_trial
+from screwlfd_drake.trial.run import run_trial
 from tests.trial_helpers import check, experiment
 
 

@@ -13,8 +13,10 @@ the mark goes with the fix (issue 5).
 import numpy as np
 import pytest
 
-from screwlfd_drake.experiment import build_diagram, learn_experiment_skill, run_trial
-from screwlfd_drake.station.sim_station import make_simulator
+from screwlfd_drake.trial.diagram import build_diagram
+from screwlfd_drake.trial.skill_source import learn_experiment_skill
+from screwlfd_drake.trial.run import run_trial
+from pydrake.systems.analysis import Simulator
 from screwlfd_drake.systems.modes import SkillMode
 from tests.trial_helpers import experiment
 
@@ -35,10 +37,10 @@ def test_screw_skill_starts_in_the_contact_phase(screw_skill):
 @pytest.mark.parametrize("direction", ["forward", "reverse"])
 def test_screw_trial_starts_grasped_and_turns_at_once(screw_skill, direction):
     td = build_diagram(experiment("screw", direction), screw_skill)
-    simulator = make_simulator(td.diagram, td.station)
+    simulator = Simulator(td.diagram)
+    td.initialize(simulator)
     context = simulator.get_mutable_context()
-    td.ik.SetPositions(td.ik.GetMyMutableContextFromRoot(context), td.station.q0)
-    station, plant = td.station, td.station.plant
+    station, plant = td.station.sim, td.station.sim.plant
     pc = station.plant_context(context)
     (grasp,) = station.grasp.active(pc)
     X_EH = plant.CalcRelativeTransform(pc, station.panda.frame_E, grasp.body.body_frame())
@@ -58,9 +60,9 @@ def test_screw_turns_in_its_thread_without_tripping_the_limits(screw_skill):
     # tripped within 0.08 s); the thread's play (ThreadCompliance) is what
     # lets the grasped screw turn.
     td = build_diagram(experiment("screw", "forward"), screw_skill)
-    simulator = make_simulator(td.diagram, td.station)
+    simulator = Simulator(td.diagram)
+    td.initialize(simulator)
     context = simulator.get_mutable_context()
-    td.ik.SetPositions(td.ik.GetMyMutableContextFromRoot(context), td.station.q0)
     simulator.AdvanceTo(0.3)
     controller_context = td.controller.GetMyContextFromRoot(context)
     assert td.controller.GetOutputPort("mode").Eval(controller_context)[0] == SkillMode.PRIMITIVE
@@ -73,12 +75,12 @@ def test_screw_reverse_releases_once_the_last_thread_lets_go(screw_skill, monkey
     # Started a few degrees before the loose end (fixtures/screw.py): the
     # thread lets go, the release probe reads the free screw and the
     # reverse skill ends released, backed out.
-    from screwlfd_drake import tasks
+    from screwlfd_drake.trial import diagram
     from screwlfd_drake.tasks.screw import ENGAGED_TURNS, ScrewTask
-    monkeypatch.setattr(tasks, "make_task", lambda name: ScrewTask(
+    monkeypatch.setattr(diagram, "make_task", lambda name: ScrewTask(
         reverse_threads_remaining=ENGAGED_TURNS - 0.05))
     e = experiment("screw", "reverse")
-    e.simulation.duration_s = 8.0
+    e.simulation.duration_s = e.controller.supervisor.timeout_s = 8.0
     result = run_trial(e, screw_skill)
     assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
     assert result.reason == "completed" and result.duration_s < 5.0
@@ -88,7 +90,7 @@ def test_screw_forward_stalls_at_the_tightening_stop(screw_skill, monkeypatch):
     # Started 0.15 turns from the stop: the stop must hold the screw firmly
     # enough for progress to stall (a PD damper as thread friction, or a
     # light nut, let it creep through at ~0.03 rad/s and the trial timed out).
-    from screwlfd_drake import tasks
+    from screwlfd_drake.trial import diagram
     from screwlfd_drake.tasks.base import Task
     from screwlfd_drake.tasks.screw import ScrewTask
 
@@ -97,9 +99,9 @@ def test_screw_forward_stalls_at_the_tightening_stop(screw_skill, monkeypatch):
             X_WO = Task.randomize(self, rng)
             self.threads_remaining = 0.15
             return X_WO
-    monkeypatch.setattr(tasks, "make_task", lambda name: NearTheStop())
+    monkeypatch.setattr(diagram, "make_task", lambda name: NearTheStop())
     e = experiment("screw", "forward")
-    e.simulation.duration_s = 8.0
+    e.simulation.duration_s = e.controller.supervisor.timeout_s = 8.0
     result = run_trial(e, screw_skill)
     assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
     assert result.duration_s < 6.0

@@ -1,6 +1,6 @@
 """Shared by the full-trial tests: an experiment of a task and direction, and the checks."""
 
-from screwlfd_drake.experiment_config import load_experiment
+from screwlfd_drake.trial.scenario import load_experiment
 from screwlfd_drake.paths import EXPERIMENTS_DIR
 
 

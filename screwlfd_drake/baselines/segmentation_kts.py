@@ -26,6 +26,8 @@ import numpy as np
 
 from screwlfd_drake import geometry
 from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segmenter, run_on_frames
+from screwlfd_drake.learning.config import SegmentationConfig
+from screwlfd_drake.learning.direction_features import direction_features
 
 
 @dataclass
@@ -75,8 +77,6 @@ def change_points(X, penalty, max_change_points):
 
 def frame_descriptors(R, p, idx, rate_hz, config=None):
     """(frames - 1, 6): mean direction features of the steps between frame poses idx."""
-    from screwlfd_drake.learning.config import SegmentationConfig
-    from screwlfd_drake.learning.direction_features import direction_features
 
     seg_cfg = config if isinstance(config, SegmentationConfig) else (
         config.segmentation if config is not None else None)

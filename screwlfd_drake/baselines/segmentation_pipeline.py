@@ -12,6 +12,10 @@ pose; 20 ms is a tenth of the tightest F1 tolerance (0.2 s).
 """
 
 import numpy as np
+from screwlfd_drake.learning.config import LearningConfig
+from screwlfd_drake.learning.segmentation import cleanup_pose_segments
+from screwlfd_drake.learning.smoothing import smooth_se3
+from screwlfd_drake.learning.segmentation import segment_demonstration as ours
 
 FRAME_RATE_HZ = 50.0
 
@@ -38,9 +42,6 @@ def run_on_frames(segment_frames, R, p, config, rate_hz, smoothed):
     and the frames' pose indices idx, and returns the frame numbers (into
     idx) where segments start (0 included or not).
     """
-    from screwlfd_drake.learning.config import LearningConfig
-    from screwlfd_drake.learning.segmentation import cleanup_pose_segments
-    from screwlfd_drake.learning.smoothing import smooth_se3
 
     R = np.asarray(R, dtype=float)
     p = np.asarray(p, dtype=float)
@@ -59,7 +60,6 @@ def demonstration_segmenter(segment):
     """A segment_demonstration(demo, config=None, params=None) for a baseline's `segment`."""
     from functools import partial
 
-    from screwlfd_drake.learning.segmentation import segment_demonstration as ours
 
     def segment_demonstration(demo, config=None, params=None):
         return ours(demo, config, segmenter=partial(segment, params=params))

@@ -15,6 +15,7 @@ import numpy as np
 
 from screwlfd_drake import geometry
 from screwlfd_drake.learning.screw_fit import Primitive
+from screwlfd_drake.learning.config import LearningConfig
 
 
 def twist_primitive(R0, p0, R1, p1, duration_s, min_rotation_rad=np.deg2rad(5.0)):
@@ -37,7 +38,6 @@ def twist_primitive(R0, p0, R1, p1, duration_s, min_rotation_rad=np.deg2rad(5.0)
 
 def twist_skill(skill, trace, config=None):
     """The skill with each fitted primitive replaced by its segment's end-point twist."""
-    from screwlfd_drake.learning.config import LearningConfig
     min_rotation = np.deg2rad((config or LearningConfig()).screw_fit.pure_translation_rotation_deg)
     stitched = trace.stitched
     if stitched is not None:

@@ -15,6 +15,16 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from screwlfd_drake.controller.diagram import build_controller_for_skill
+from screwlfd_drake.controller.config import controller_config_for_task
+from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+from screwlfd_drake.station.ik import solve_ik
+from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+from screwlfd_drake.tasks import bundled_demonstration_path
+from screwlfd_drake.demonstrations.demonstration import load_demonstration
+from screwlfd_drake.learning.skill import learn
+from screwlfd_drake.systems.modes import SkillMode
+from screwlfd_drake import geometry
 
 TITLE = "Controller cost per 1 ms tick (all LeafSystems but the plant)"
 
@@ -32,7 +42,6 @@ class DemoPlayback(LeafSystem):
 
     def __init__(self, demo):
         super().__init__()
-        from screwlfd_drake import geometry
         R = geometry.quaternion_to_rotation(demo.quat_WE)
         self._poses = [geometry.to_rigid_transform(R[i], demo.p_WE[i]) for i in range(len(R))]
         self._wrench = np.hstack([demo.torque_E, demo.force_E])
@@ -52,11 +61,6 @@ class DemoPlayback(LeafSystem):
 
 
 def _tick_costs(demo, skill, task, seconds):
-    from screwlfd_drake.controller import build_controller_for_skill
-    from screwlfd_drake.controller_config import controller_config_for_task
-    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
-    from screwlfd_drake.station.ik import solve_ik
-    from screwlfd_drake.station.panda import Q_HOME, make_control_plant
 
     builder = DiagramBuilder()
     playback = builder.AddSystem(DemoPlayback(demo))
@@ -92,10 +96,6 @@ def _tick_costs(demo, skill, task, seconds):
 
 
 def run(quick=False):
-    from screwlfd_drake.experiment import bundled_demonstration_path
-    from screwlfd_drake.demonstration import load_demonstration
-    from screwlfd_drake.learning.skill import learn
-    from screwlfd_drake.systems.modes import SkillMode
 
     task = "peg"
     demo = load_demonstration(bundled_demonstration_path(task, 0))

@@ -12,6 +12,10 @@
 import time
 
 import numpy as np
+from screwlfd_drake.learning.skill import learn
+from screwlfd_drake.learning.screw_fit import fit_segment
+from screwlfd_drake.learning.config import ScrewFitConfig
+from screwlfd_drake.learning.synthetic import long_demonstration
 
 TITLE = "Learning (offline, one demonstration)"
 
@@ -26,7 +30,6 @@ def _errors(prim, motion):
 
 
 def learning_times(demo, repeats):
-    from screwlfd_drake.learning.skill import learn
 
     runs, totals = [], []
     skill = trace = None
@@ -40,7 +43,6 @@ def learning_times(demo, repeats):
 
 
 def reduced_vs_full(trace, truth, max_segments):
-    from screwlfd_drake.learning.screw_fit import fit_segment
 
     out = {"reduced": [], "full": []}
     for k, m in enumerate(truth.motions):
@@ -57,8 +59,6 @@ def reduced_vs_full(trace, truth, max_segments):
 
 
 def run(quick=False):
-    from screwlfd_drake.learning.config import ScrewFitConfig
-    from screwlfd_drake.learning.synthetic import long_demonstration
 
     demo, truth = long_demonstration(30.0, seed=0)
     total, stages, skill, trace = learning_times(demo, 1 if quick else 5)

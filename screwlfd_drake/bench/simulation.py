@@ -11,16 +11,20 @@ upper bound).
 import cProfile
 import pstats
 import time
+from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
+from screwlfd_drake.tasks import TASK_NAMES, make_task, task_info
+from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
+from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+from screwlfd_drake.teacher.demonstrate import record_demonstration
 
 TITLE = "Simulation (station real-time factor)"
-TASKS = ["peg", "lock"]
+# The tasks whose demonstrations the TeacherHand plays from a script.
+TASKS = [name for name in TASK_NAMES if task_info(name).teacher_script]
 
 
 def station_rtf(task_name, duration):
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
-    from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
-    from screwlfd_drake.tasks import make_task
 
     builder = DiagramBuilder()
     station = build_sim_station(make_task(task_name), builder=builder)
@@ -39,8 +43,6 @@ def diff_ik_rtf(duration):
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantValueSource
-    from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
-    from screwlfd_drake.station.panda import Q_HOME, make_control_plant
 
     plant, frame_E = make_control_plant()
     context = plant.CreateDefaultContext()
@@ -61,7 +63,6 @@ def diff_ik_rtf(duration):
 
 def python_share(task_name, seed):
     """Fraction of a demonstration's wall time inside screwlfd_drake Python code."""
-    from screwlfd_drake.teacher import record_demonstration
     profile = cProfile.Profile()
     profile.enable()
     record_demonstration(task_name, seed)
@@ -75,7 +76,6 @@ def python_share(task_name, seed):
 
 def run(quick):
     import os
-    from screwlfd_drake.teacher import record_demonstration
     # Real-time factors scale with what else the 2 cores are doing.
     rows = [("load average (1 min) when the section started", f"{os.getloadavg()[0]:.2f}"),
             ("DiffIK stage alone (controller side, 1 kHz)",

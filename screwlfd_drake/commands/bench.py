@@ -2,7 +2,6 @@
 
 import importlib
 import platform
-import sys
 import time
 
 from screwlfd_drake.bench import SECTIONS

@@ -7,13 +7,19 @@ screwlfd_drake/data/ (TASK_SEED.npz, seeds 0-4) instead.
 from pathlib import Path
 
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.tasks import TASK_NAMES, task_info
+from screwlfd_drake.teacher.demonstrate import record_demonstration
+from screwlfd_drake.teacher.screw import demonstrate_screw
+from screwlfd_drake.demonstrations.demonstration import save_demonstration
+from screwlfd_drake.paths import DATA_DIR
+from screwlfd_drake.demonstrations.editing import truncate
+from screwlfd_drake.teacher.recorder import save_bundled
 
 BUNDLED_SEEDS = range(5)
 
 
 def _station_teacher(task):
     def demonstrate(seed, html):
-        from screwlfd_drake.teacher import record_demonstration
         demo, report = record_demonstration(task, seed, html=html)
         return demo, report.success, (
             f"contact onset at sample {demo.contact_onset} ({report.onset_force_N:.1f} N), "
@@ -22,15 +28,7 @@ def _station_teacher(task):
     return demonstrate
 
 
-def _battery(seed, html):
-    from screwlfd_drake.teacher_battery import demonstrate_battery
-    demo, report = demonstrate_battery(seed, html=html)
-    return demo, report.success, (f"peak {report.peak_force_N:.1f} N, simulated at "
-                                  f"{report.real_time_factor:.2f}x real time")
-
-
 def _screw(seed, html):
-    from screwlfd_drake.teacher_screw import demonstrate_screw
     demo, rec = demonstrate_screw(seed, html=html)
     success = rec.station.task.forward_success(rec.station.plant, rec.plant_context)
     return demo, success, (f"{len(demo.grasp_intervals())} grasps, peak "
@@ -39,8 +37,8 @@ def _screw(seed, html):
 
 
 # task -> demonstrate(seed, html) -> (Demonstration, success, summary line)
-TEACHERS = {"peg": _station_teacher("peg"), "lock": _station_teacher("lock"),
-            "battery": _battery, "screw": _screw}
+TEACHERS = {name: _station_teacher(name) if task_info(name).teacher_script else _screw
+            for name in TASK_NAMES}
 
 
 def add_arguments(p):
@@ -55,8 +53,6 @@ def add_arguments(p):
 
 
 def run(args):
-    from screwlfd_drake.demonstration import save_demonstration
-    from screwlfd_drake.paths import DATA_DIR
 
     if args.unfinished is not None and not 0.0 < args.unfinished <= 1.0:
         raise UserError(f"--unfinished must be in (0, 1], got {args.unfinished}")
@@ -75,8 +71,6 @@ def run(args):
     for target in [p for _, p in jobs] + ([Path(args.html)] if args.html else []):
         if not target.resolve().parent.is_dir():
             raise UserError(f"cannot write {target}: no directory {target.parent}")
-    from screwlfd_drake.demonstration_editing import truncate
-    from screwlfd_drake.fixtures.demo_recorder import save_bundled
     for seed, path in jobs:
         demo, success, summary = TEACHERS[args.task](
             seed, args.html if not args.bundled else None)

@@ -10,6 +10,9 @@ import tempfile
 from pathlib import Path
 
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.trial.diagram import build_diagram
+from screwlfd_drake.trial.scenario import load_experiment
+from screwlfd_drake.trial.skill_source import learn_experiment_skill
 
 
 def add_arguments(p):
@@ -45,11 +48,8 @@ def render(dot_text, output: Path):
 
 
 def run(args):
-    from screwlfd_drake.experiment import build_diagram
-    from screwlfd_drake.experiment_config import load_experiment
-
     e = load_experiment(args.experiment)
-    td = build_diagram(e)
+    td = build_diagram(e, learn_experiment_skill(e))
     dot_path, image = render(td.diagram.GetGraphvizString(max_depth=args.depth), Path(args.output))
     print(f"wrote {dot_path}")
     if image:

@@ -1,6 +1,7 @@
 """`screwlfd inspect SKILL`: print a skill's primitives as a table."""
 
 import numpy as np
+from screwlfd_drake.learning.skill import load_skill
 
 
 def add_arguments(p):
@@ -31,7 +32,6 @@ def primitive_table(skill):
 
 
 def run(args):
-    from screwlfd_drake.learning.skill import load_skill
 
     skill = load_skill(args.skill)
     prov = skill.provenance or {}

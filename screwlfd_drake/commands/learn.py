@@ -1,6 +1,9 @@
 """`screwlfd learn DEMO -o skill.yaml`: learn a forward+reverse skill from one demonstration."""
 
 from pathlib import Path
+from screwlfd_drake.demonstrations.demonstration import load_demonstration
+from screwlfd_drake.learning.skill import learn, save_skill
+from screwlfd_drake.commands.inspect import primitive_table
 
 
 def add_arguments(p):
@@ -10,9 +13,6 @@ def add_arguments(p):
 
 
 def run(args):
-    from screwlfd_drake.demonstration import load_demonstration
-    from screwlfd_drake.learning.skill import learn, save_skill
-    from screwlfd_drake.commands.inspect import primitive_table
 
     demo = load_demonstration(args.demo)
     skill = learn(demo, source=Path(args.demo).name)

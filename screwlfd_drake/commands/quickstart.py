@@ -10,7 +10,16 @@ trial plots and Meshcat replays, the diagram graph, and report.md.
 import time
 from pathlib import Path
 
+from screwlfd_drake.commands.diagram import render
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.learning.plots import plot_segmentation
+from screwlfd_drake.learning.skill import save_skill
+from screwlfd_drake.tasks import TASK_NAMES
+from screwlfd_drake.trial.diagram import build_diagram
+from screwlfd_drake.trial.plot import plot_trial
+from screwlfd_drake.trial.run import run_trial
+from screwlfd_drake.trial.scenario import DemonstrationSource, SimulationSettings, make_experiment
+from screwlfd_drake.trial.skill_source import demonstration_path, learn_experiment_skill
 
 TASK = "peg"
 UNFINISHED = 0.6
@@ -19,7 +28,7 @@ UNFINISHED = 0.6
 def add_arguments(p):
     p.add_argument("-o", "--output", default="quickstart_out",
                    help="folder to write into (default: quickstart_out)")
-    p.add_argument("--task", default=TASK, choices=["peg", "lock", "battery", "screw"],
+    p.add_argument("--task", default=TASK, choices=TASK_NAMES,
                    help="task of the bundled demonstration (default: peg)")
     p.add_argument("--unfinished", type=float, default=UNFINISHED,
                    help=f"fraction of the contact phase kept (default {UNFINISHED})")
@@ -32,16 +41,6 @@ def _say(message):
 
 
 def run(args):
-    from screwlfd_drake.commands.diagram import render
-    from screwlfd_drake.experiment import (
-        build_diagram, bundled_demonstration_path, load_experiment_demonstration)
-    from screwlfd_drake.experiment import run_trial
-    from screwlfd_drake.experiment_config import (
-        DemonstrationSource, Experiment, SimulationSettings, validate)
-    from screwlfd_drake.learning.skill import learn, save_skill
-    from screwlfd_drake.learning.plots import plot_segmentation
-    from screwlfd_drake.trial_result import plot_trial
-
     if not 0.0 < args.unfinished <= 1.0:
         raise UserError(f"--unfinished must be in (0, 1], got {args.unfinished}")
     out = Path(args.output)
@@ -50,15 +49,14 @@ def run(args):
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     source = DemonstrationSource(teacher_seed=0, unfinished=args.unfinished)
-    experiments = {d: validate(Experiment(task=args.task, direction=d, demonstration=source,
-                                          randomization_seed=args.seed,
-                                          simulation=SimulationSettings(duration_s=60.0)))
+    experiments = {d: make_experiment(task=args.task, direction=d, demonstration=source,
+                                      randomization_seed=args.seed,
+                                      simulation=SimulationSettings(duration_s=60.0))
                    for d in ("forward", "reverse")}
-    demo_path = bundled_demonstration_path(args.task, 0)
+    demo_path = demonstration_path(experiments["forward"])
     _say(f"[1/4] learning from {demo_path.name}, contact phase cut to "
          f"{100 * args.unfinished:.0f}% (an unfinished demonstration)")
-    demo = load_experiment_demonstration(experiments["forward"])
-    skill, trace = learn(demo, return_trace=True, source=str(demo_path))
+    skill, trace = learn_experiment_skill(experiments["forward"], return_trace=True)
     save_skill(skill, out / "skill.yaml")
     plot_segmentation(trace.demo, trace.segments, out / "segmentation.png",
                       title=f"{args.task}: twist-direction segmentation (unfinished demo)")

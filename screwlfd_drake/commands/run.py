@@ -5,6 +5,13 @@ import tempfile
 from pathlib import Path
 
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.learning.skill import load_skill
+from screwlfd_drake.station.ik import solve_ik
+from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+from screwlfd_drake.trial.plot import plot_trial
+from screwlfd_drake.trial.run import run_hardware_trial, run_trial
+from screwlfd_drake.trial.scenario import load_experiment, resolve
+from screwlfd_drake.trial.skill_source import learn_experiment_skill
 
 
 def add_arguments(p):
@@ -25,20 +32,15 @@ def add_arguments(p):
 
 def _output(e, cli_value, yaml_value):
     """An output path: the flag wins, else the YAML's (relative to the YAML)."""
-    from screwlfd_drake.experiment_config import resolve
     if cli_value:
         return Path(cli_value)
     return resolve(e, yaml_value) if yaml_value else None
 
 
 def _run_on_hardware(e, skill, loopback):
-    from screwlfd_drake.hardware_trial import run_hardware_trial
     q0 = None
     if loopback:
         # The stand-in robot starts where the demonstration started.
-        from screwlfd_drake.experiment import learn_experiment_skill
-        from screwlfd_drake.station.ik import solve_ik
-        from screwlfd_drake.station.panda import Q_HOME, make_control_plant
         skill = skill if skill is not None else learn_experiment_skill(e)
         dmp = skill.forward_dmp if e.direction == "forward" else skill.reverse_dmp
         if dmp is None:
@@ -57,13 +59,9 @@ def _check_writable(path):
 
 
 def run(args):
-    from screwlfd_drake.experiment import run_trial
-    from screwlfd_drake.experiment_config import load_experiment
-    from screwlfd_drake.trial_result import plot_trial
-
     if args.loopback and not args.hardware:
         raise UserError("--loopback is a dry run of --hardware; give both")
-    e = load_experiment(args.experiment)
+    e = load_experiment(args.experiment, simulated=not args.hardware)
     if args.hardware and args.html:
         raise UserError("--html: a Meshcat replay needs the simulated plant, not --hardware")
     html = _output(e, args.html, e.outputs.html)
@@ -73,7 +71,6 @@ def run(args):
         _check_writable(path)
     skill = None
     if args.skill:
-        from screwlfd_drake.learning.skill import load_skill
         skill = load_skill(args.skill)
     if args.hardware:
         result = _run_on_hardware(e, skill, args.loopback)

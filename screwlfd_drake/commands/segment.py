@@ -5,19 +5,13 @@ over the whole demonstration, covering its contact phase. With ground-truth
 boundaries in the demonstration, also prints boundary F1, VI and count error.
 """
 
-import importlib
 import json
 
-from screwlfd_drake.errors import UserError
-
-# method -> "module:function(demo) -> Segmentation"; baselines register here.
-METHODS = {
-    "ours": "screwlfd_drake.learning.segmentation:segment_demonstration",
-    "hgs": "screwlfd_drake.baselines.segmentation_hgs:segment_demonstration",
-    "kts": "screwlfd_drake.baselines.segmentation_kts:segment_demonstration",
-    "awe": "screwlfd_drake.baselines.segmentation_awe:segment_demonstration",
-}
-
+from screwlfd_drake.baselines.methods import METHODS, segmentation_method
+from screwlfd_drake.demonstrations.atomic_write import atomic_write
+from screwlfd_drake.demonstrations.demonstration import load_demonstration
+from screwlfd_drake.evaluation.metrics import score_segmentation
+from screwlfd_drake.learning.plots import plot_segmentation
 
 def add_arguments(p):
     p.add_argument("demo", metavar="DEMO", help="demonstration file (.npz or .csv)")
@@ -29,25 +23,13 @@ def add_arguments(p):
     p.add_argument("--plot", metavar="PNG", help="also draw the segmentation figure")
 
 
-def method(name):
-    """The segmentation function registered under `name`."""
-    if name not in METHODS:
-        raise UserError(f"unknown segmentation method {name!r} (known: {', '.join(METHODS)})")
-    mod, fn = METHODS[name].split(":")
-    return getattr(importlib.import_module(mod), fn)
-
-
 def run(args):
-    from screwlfd_drake.atomic_write import atomic_write
-    from screwlfd_drake.demonstration import load_demonstration
-    from screwlfd_drake.metrics import score_segmentation
 
     demo = load_demonstration(args.demo)
-    seg = method(args.method)(demo)
+    seg = segmentation_method(args.method)(demo)
     segments = [[int(a), int(b)] for a, b in seg.segments]
     text = json.dumps({"segments": segments}) + "\n"
     if args.plot:  # draw first: a plotting failure must not leave a half-done run
-        from screwlfd_drake.learning.plots import plot_segmentation
 
         plot_segmentation(demo, seg.segments, args.plot,
                           title=f"{args.demo}: {args.method}, {len(segments)} segment(s)")

@@ -1,6 +1,6 @@
 """Offline learning: one demonstration in, one Skill out (`skill.learn`).
 
-config        published defaults (reference/parameters.yaml) and ours
+config        published defaults (data/paper_parameters.yaml) and ours
 smoothing     SE(3) smoothing by filtering incremental twists
 contact       contact onset (2.5 N) and the alignment check
 segmentation  twist-direction segmentation (the paper's Method B), every step

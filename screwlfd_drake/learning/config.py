@@ -1,7 +1,7 @@
-"""Learning parameters, with the published defaults (reference/parameters.yaml).
+"""Learning parameters, with the published defaults (data/paper_parameters.yaml).
 
 Every default below is the paper's published value where it has one (the key
-in parameters.yaml is named beside it); the few the paper leaves open
+in data/paper_parameters.yaml is named beside it); the few the paper leaves open
 (smoothing cutoff, Huber width, DMP basis count) are ours and say so.
 """
 
@@ -28,8 +28,9 @@ class SegmentationConfig:
     refinement_weight_translation: float = 1.0  # w_v
     small_motion_translation_m: float = 0.0002  # small_motion_block.translation_m
     small_motion_rotation_deg: float = 0.2      # small_motion_block.rotation_deg
-    hysteresis_translation_m: tuple = (0.002, 0.005)  # global_refinement_hysteresis
-    hysteresis_rotation_deg: tuple = (5.0, 10.0)
+    hysteresis_translation_m: list[float] = field(
+        default_factory=lambda: [0.002, 0.005])   # global_refinement_hysteresis (min, max)
+    hysteresis_rotation_deg: list[float] = field(default_factory=lambda: [5.0, 10.0])
     dwell_translation_m: float = 0.005          # dwell_cleanup.translation_m
     dwell_rotation_deg: float = 10.0            # dwell_cleanup.rotation_deg
     # Ours: a step slower than this is directionless in that part ("negligible
@@ -88,8 +89,8 @@ def _from_dict(cls, d, where):
         default = known[k].default_factory() if callable(known[k].default_factory) else known[k].default
         if is_dataclass(default):
             kwargs[k] = _from_dict(type(default), v, f"{where}.{k}")
-        elif isinstance(default, tuple):
-            kwargs[k] = tuple(float(x) for x in v)
+        elif isinstance(default, (tuple, list)):
+            kwargs[k] = [float(x) for x in v]
         elif isinstance(default, str):
             kwargs[k] = str(v)
         elif isinstance(default, bool):

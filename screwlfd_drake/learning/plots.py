@@ -10,7 +10,7 @@ line. Uses matplotlib's Agg backend (no display needed).
 import numpy as np
 
 from screwlfd_drake import geometry
-from screwlfd_drake.atomic_write import atomic_write
+from screwlfd_drake.demonstrations.atomic_write import atomic_write
 
 
 def plot_segmentation(demo, segments, path, title=None):

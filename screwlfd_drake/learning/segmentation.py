@@ -44,6 +44,9 @@ import numpy as np
 from screwlfd_drake import geometry
 from screwlfd_drake.learning.config import LearningConfig, SegmentationConfig
 from screwlfd_drake.learning.direction_features import direction_features, range_directions
+from screwlfd_drake.learning.smoothing import smooth_se3
+from screwlfd_drake.demonstrations.editing import contact_phase
+from screwlfd_drake.learning.smoothing import smooth_pieces
 
 
 def _part_similarity(block_dir, seg_dir, expected, visible):
@@ -262,7 +265,6 @@ def segment(R, p, config=None, rate_hz=1000.0, smoothed=False):
     partition 0..N. `config` is a LearningConfig (smoothing + segmentation)
     or a SegmentationConfig; pass smoothed=True if (R, p) already are.
     """
-    from screwlfd_drake.learning.smoothing import smooth_se3
 
     seg_cfg, smooth_cfg = _configs(config)
     R = np.asarray(R, dtype=float)
@@ -343,8 +345,6 @@ def segment_demonstration(demo, config=None, smoothed_poses=None, segmenter=None
     function like `segment` (R, p, config, rate_hz=, smoothed=True) -> pose
     ranges, applied to each grasped interval instead of ours (the baselines).
     """
-    from screwlfd_drake.demonstration_editing import contact_phase
-    from screwlfd_drake.learning.smoothing import smooth_pieces
 
     config = config or LearningConfig()
     if isinstance(config, SegmentationConfig):

@@ -1,6 +1,6 @@
 """The learned Skill, its YAML file, and `learn(demo) -> Skill` (the whole pipeline).
 
-Pipeline (DESIGN.md "The pipeline"):
+Pipeline (docs/design.md):
 
   resample to the control rate (1 kHz) if needed -> contact phase from the
   force (>= 2.5 N) -> smooth in SE(3), each phase (and grasp) on its own
@@ -21,12 +21,12 @@ import numpy as np
 import yaml
 
 from screwlfd_drake import __version__, geometry
-from screwlfd_drake.atomic_write import atomic_write
-from screwlfd_drake.demonstration import Demonstration
-from screwlfd_drake.demonstration_editing import contact_phase, resample, stitch_regrasps
+from screwlfd_drake.demonstrations.atomic_write import atomic_write
+from screwlfd_drake.demonstrations.demonstration import Demonstration
+from screwlfd_drake.demonstrations.editing import contact_phase, resample, stitch_regrasps
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
-from screwlfd_drake.learning.contact import alignment_check
+from screwlfd_drake.demonstrations.contact import alignment_check
 from screwlfd_drake.learning.dmp import CartesianDmp
 from screwlfd_drake.learning.screw_fit import Primitive, accumulated_rotation, fit_segment
 from screwlfd_drake.learning.segmentation import contact_grasp_intervals, segment

@@ -27,7 +27,7 @@ import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
 from screwlfd_drake import geometry
-from screwlfd_drake.demonstration import Demonstration, validate
+from screwlfd_drake.demonstrations.demonstration import Demonstration, validate
 from screwlfd_drake.learning.screw_fit import Primitive
 
 

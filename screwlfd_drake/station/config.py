@@ -30,6 +30,27 @@ class FtSensorConfig:
 
 
 @dataclass
+class HardwareStationConfig:
+    """LCM channels and the wrist sensor's calibration of the real station."""
+
+    panda_command_channel: str = "PANDA_COMMAND"
+    panda_status_channel: str = "PANDA_STATUS"
+    ft_channel: str = "FT_SENSOR"
+    hand_command_channel: str = "HAND_COMMAND"
+    hand_status_channel: str = "HAND_STATUS"
+    publish_period: float = 0.001
+    grasp_width: float = 0.02          # m, the opening while holding
+    gripper_force_limit: float = 40.0  # N
+    ft_bias: list[float] = field(default_factory=lambda: [0.0] * 6)
+    # Roll-pitch-yaw of E in W when the sensor's driver was tared with the
+    # tool hanging free; empty if the driver sends untared loads.
+    ft_tare_rpy: list[float] = field(default_factory=list)
+    # How long initialization waits for the first arm status and sensor
+    # message, so that no tick ever sees the subscribers' empty defaults.
+    wait_for_first_message_s: float = 5.0
+
+
+@dataclass
 class StationConfig:
     """Plant, contact and joint-controller settings of the simulated station."""
 
@@ -61,6 +82,8 @@ class StationConfig:
     finger_stiffness: float = 500.0
     finger_damping: float = 20.0
     ft_sensor: FtSensorConfig = field(default_factory=FtSensorConfig)
+    # The real station's settings (make_station(..., hardware=True)).
+    hardware: HardwareStationConfig = field(default_factory=HardwareStationConfig)
 
 
 def load_station_config(path=None, data=None) -> StationConfig:

@@ -1,6 +1,5 @@
 """The hand's driver: open/close command to finger set points and hand.state."""
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.station.panda import FINGER_OPEN

@@ -14,42 +14,22 @@ small bridge maps them to the Franka hand). Add an LcmInterfaceSystem for
 are received.
 """
 
-from dataclasses import dataclass, field
 
-import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
 from pydrake.systems.primitives import AffineSystem, Demultiplexer, Multiplexer
 
+from screwlfd_drake.station.config import HardwareStationConfig
 from screwlfd_drake.station.fk_pose import ForwardKinematicsPose
 from screwlfd_drake.station.ft_message import FtMessageToWrench
 from screwlfd_drake.station.panda import FINGER_OPEN, X_FLANGE_SENSOR, X_link8_E, make_control_plant
-
-
-@dataclass
-class HardwareStationConfig:
-    panda_command_channel: str = "PANDA_COMMAND"
-    panda_status_channel: str = "PANDA_STATUS"
-    ft_channel: str = "FT_SENSOR"
-    hand_command_channel: str = "HAND_COMMAND"
-    hand_status_channel: str = "HAND_STATUS"
-    publish_period: float = 0.001
-    grasp_width: float = 0.02          # m, the opening while holding
-    gripper_force_limit: float = 40.0  # N
-    ft_bias: list[float] = field(default_factory=lambda: [0.0] * 6)
-    # Roll-pitch-yaw of E in W when the sensor's driver was tared with the
-    # tool hanging free; empty if the driver sends untared loads.
-    ft_tare_rpy: list[float] = field(default_factory=list)
-    # How long initialization waits for the first arm status and sensor
-    # message, so that no tick ever sees the subscribers' empty defaults.
-    wait_for_first_message_s: float = 0.0
+from screwlfd_drake.station.panda import HAND_URL, make_parser
 
 
 def tool_mass_properties():
     """Mass and centre of mass (in E) of everything beyond the sensor's plate."""
     from pydrake.multibody.plant import MultibodyPlant
-    from screwlfd_drake.station.panda import HAND_URL, make_parser
     plant = MultibodyPlant(0.0)
     hand, = make_parser(plant).AddModels(url=HAND_URL)
     plant.Finalize()

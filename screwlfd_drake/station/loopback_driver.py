@@ -14,6 +14,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
 from pydrake.systems.primitives import ConstantVectorSource, Multiplexer
+from screwlfd_drake.station.hardware_station import tool_mass_properties
+from screwlfd_drake.station.panda import X_FLANGE_SENSOR, X_link8_E, make_control_plant
 
 
 class FreeToolSensor(LeafSystem):
@@ -31,8 +33,6 @@ class FreeToolSensor(LeafSystem):
     def __init__(self, gravity=9.81):
         super().__init__()
         from drake import lcmt_force_torque
-        from screwlfd_drake.station.hardware_station import tool_mass_properties
-        from screwlfd_drake.station.panda import X_FLANGE_SENSOR, X_link8_E, make_control_plant
         self._plant, self._frame_E = make_control_plant()
         self._plant_context = self._plant.CreateDefaultContext()
         self._mass, self._p_E_cm = tool_mass_properties()

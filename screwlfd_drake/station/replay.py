@@ -1,6 +1,7 @@
 """Meshcat on localhost with recording, written out as a standalone HTML replay."""
 
 from pathlib import Path
+from screwlfd_drake.demonstrations.atomic_write import atomic_write
 
 
 def make_meshcat():
@@ -13,7 +14,6 @@ def make_meshcat():
 
 def write_html_replay(meshcat, visualizer, path):
     """Publishes the visualizer's recording and writes Meshcat's static HTML, atomically."""
-    from screwlfd_drake.atomic_write import atomic_write
     visualizer.StopRecording()
     visualizer.PublishRecording()
     html = meshcat.StaticHtml()

@@ -15,7 +15,7 @@ With `disturbance_port=True` the plant's applied_spatial_force is exported as
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+from pydrake.geometry import CollisionFilterDeclaration
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import (AddMultibodyPlant, MultibodyPlantConfig)
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains

@@ -6,6 +6,9 @@ the measured positions with the command, and the amplitude ratio.
 """
 
 import numpy as np
+from screwlfd_drake.station.config import StationConfig
+from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
+from screwlfd_drake.tasks import make_task
 
 
 def joint_tracking_lag(config=None, frequency_hz=2.0, amplitude_rad=0.01, duration_s=3.0,
@@ -13,9 +16,6 @@ def joint_tracking_lag(config=None, frequency_hz=2.0, amplitude_rad=0.01, durati
     """(lag_s, gain): two 7-vectors, the best-fit delay (s) and |q| / |q_cmd|."""
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, Sine
-    from screwlfd_drake.station.config import StationConfig
-    from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
-    from screwlfd_drake.tasks import make_task
 
     config = config or StationConfig()
     builder = DiagramBuilder()

@@ -5,7 +5,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import CartesianAdmittanceConfig
+from screwlfd_drake.controller.config import CartesianAdmittanceConfig
 from screwlfd_drake.systems._pose import make_pose, rotvec_matrix
 from screwlfd_drake.systems.modes import AdmittanceMode
 

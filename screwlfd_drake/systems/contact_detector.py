@@ -4,7 +4,7 @@ import math
 
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import ContactDetectionConfig
+from screwlfd_drake.controller.config import ContactDetectionConfig
 from screwlfd_drake.wrench import force_norm
 
 

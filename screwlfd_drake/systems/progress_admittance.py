@@ -4,7 +4,7 @@ import math
 
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import LoadWeights, ProgressAdmittanceConfig
+from screwlfd_drake.controller.config import LoadWeights, ProgressAdmittanceConfig
 from screwlfd_drake.wrench import scalar_load
 
 

@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import ReleaseProbingConfig
+from screwlfd_drake.controller.config import ReleaseProbingConfig
 
 
 def orthonormal_pair(s):

@@ -6,7 +6,7 @@ from typing import NamedTuple
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import RegraspConfig, SupervisorConfig
+from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import (
     TERMINAL_MODES, AdmittanceMode, EndReason, PoseSource, SkillMode)
 

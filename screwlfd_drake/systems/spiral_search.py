@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import SpiralSearchConfig
+from screwlfd_drake.controller.config import SpiralSearchConfig
 from screwlfd_drake.systems._pose import make_pose, pose_to_vector, rotvec_matrix
 
 SEARCHING, FOUND, EXHAUSTED = 0.0, 1.0, -1.0

@@ -4,7 +4,7 @@ import math
 
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.controller_config import WrenchLimits
+from screwlfd_drake.controller.config import WrenchLimits
 from screwlfd_drake.systems.modes import LimitReason
 
 

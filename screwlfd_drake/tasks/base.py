@@ -29,15 +29,41 @@ class PoseError:
     rotation_deg: float = 1.5
 
 
-class Task:
-    """Base class; subclasses set `name`, `wrench_limits` and implement the hooks.
+@dataclass(frozen=True)
+class TaskWrench:
+    """One phase's scalar-load weights and safety limits (the paper's task_wrench table)."""
 
-    `wrench_limits` maps a phase to the task's `task_wrench` entry of
-    parameters.yaml (force_limit_N, torque_limit_Nm, tz_limit_Nm).
+    kF_par: float
+    kT_par: float
+    kF_perp: float
+    kT_perp: float
+    force_limit_N: float
+    torque_limit_Nm: float
+    tz_limit_Nm: float
+
+    @property
+    def weights(self):
+        return (self.kF_par, self.kT_par, self.kF_perp, self.kT_perp)
+
+    @property
+    def limits(self):
+        return {"force_limit_N": self.force_limit_N, "torque_limit_Nm": self.torque_limit_Nm,
+                "tz_limit_Nm": self.tz_limit_Nm}
+
+
+class Task:
+    """Base class; subclasses set `name`, `wrench` and implement the hooks.
+
+    `wrench` maps a phase to its TaskWrench; `wrench_phases` names the phase
+    whose weights the translation primitives use and the one the screw
+    primitives use (the lock's insertion and turn differ, other tasks have one).
     """
 
     name = ""
-    wrench_limits: dict = {}
+    wrench: dict = {}
+    wrench_phases: tuple = ()
+    # The skill regrasps when a screw primitive turns past the hand's range.
+    regrasp = False
     pose_error = PoseError()
     # E above the fixture's entrance when a forward run starts, in O.
     approach_height = 0.12
@@ -105,6 +131,11 @@ class Task:
         counts an extraction only if the primitives did it, not the reverse
         DMP after them. Default: the reverse success check itself."""
         return self.reverse_success(plant, plant_context)
+
+    @property
+    def wrench_limits(self):
+        """phase -> {force_limit_N, torque_limit_Nm, tz_limit_Nm}."""
+        return {phase: w.limits for phase, w in self.wrench.items()}
 
     def within_wrench_limits(self, wrench_E, phase=None) -> bool:
         """True if a logged (N, 6) wrench [tx, ty, tz, fx, fy, fz] stays inside

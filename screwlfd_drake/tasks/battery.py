@@ -11,8 +11,8 @@ the cell's left surface inside the bed; reverse, the cell fully extracted.
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.fixtures.battery import GEOMETRY, X_FB_seated, add_battery_fixture
-from screwlfd_drake.tasks.base import Task
+from screwlfd_drake.tasks.battery_fixture import GEOMETRY, X_FB_seated, add_battery_fixture
+from screwlfd_drake.tasks.base import Task, TaskWrench
 
 E_IN_B = np.array([0.0, 0.0, 0.007])
 # A forward run starts with the cell tilted positive end up over the channel.
@@ -26,8 +26,8 @@ def X_BE():
 
 class BatteryTask(Task):
     name = "battery"
-    wrench_limits = {"battery": {"force_limit_N": 25.0, "torque_limit_Nm": 3.0,
-                                 "tz_limit_Nm": 10.0}}
+    wrench = {"battery": TaskWrench(1.5, 10.0, 1.0, 1.0, 25.0, 3.0, 10.0)}
+    wrench_phases = ("battery", "battery")
     grasp_width = GEOMETRY.cell_size[1]
     approach_height = START_HEIGHT
 

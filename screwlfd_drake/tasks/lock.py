@@ -16,7 +16,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import (PdControllerGains, RevoluteJoint,
                                     SpatialInertia, UnitInertia)
 
-from screwlfd_drake.tasks.base import Task, X_E_down
+from screwlfd_drake.tasks.base import Task, TaskWrench, X_E_down
 from screwlfd_drake.tasks.lock_latch import LockLatch
 from screwlfd_drake.tasks.shapes import add_box
 
@@ -45,9 +45,9 @@ KEYWAY_STIFFNESS_FACTOR = 10.0
 
 class LockTask(Task):
     name = "lock"
-    wrench_limits = {
-        "lock_insertion": {"force_limit_N": 25.0, "torque_limit_Nm": 2.0, "tz_limit_Nm": 0.6},
-        "lock_rotation": {"force_limit_N": 25.0, "torque_limit_Nm": 2.0, "tz_limit_Nm": 0.6}}
+    wrench = {"lock_insertion": TaskWrench(0.5, 1.0, 0.1, 0.1, 25.0, 2.0, 0.6),
+              "lock_rotation": TaskWrench(1.0, 30.0, 0.1, 0.1, 25.0, 2.0, 0.6)}
+    wrench_phases = ("lock_insertion", "lock_rotation")
     grasp_width = BOW[1]
 
     def add_to_plant(self, plant, X_WO, props):

@@ -9,13 +9,13 @@ from pydrake.geometry import Sphere
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import SpatialInertia, UnitInertia
 
-from screwlfd_drake.tasks.base import Task, X_E_down
+from screwlfd_drake.tasks.base import Task, TaskWrench, X_E_down
 from screwlfd_drake.tasks.shapes import add_box
 
 PEG_SIDE, PEG_LENGTH, PEG_MASS = 0.020, 0.060, 0.1
 PEG_CENTER_IN_E = 0.0       # the peg's centre sits on E, its tip 30 mm beyond
 TIP_IN_P = PEG_LENGTH / 2
-CLEARANCE = 0.001           # parameters.yaml tasks.peg.clearance_m
+CLEARANCE = 0.001           # paper_parameters.yaml tasks.peg.clearance_m
 DEPTH = 0.025               # tasks.peg.max_depth_m
 SUCCESS_DEPTH = 0.023       # tasks.peg.success_depth_m
 WALL, FLOOR = 0.015, 0.01
@@ -24,7 +24,8 @@ EDGE_RADIUS = 0.0015
 
 class PegTask(Task):
     name = "peg"
-    wrench_limits = {"peg": {"force_limit_N": 25.0, "torque_limit_Nm": 2.0, "tz_limit_Nm": 10.0}}
+    wrench = {"peg": TaskWrench(1.0, 5.0, 0.1, 0.1, 25.0, 2.0, 10.0)}
+    wrench_phases = ("peg", "peg")
     grasp_width = PEG_SIDE
 
     def add_to_plant(self, plant, X_WO, props):

@@ -16,13 +16,13 @@ tightening stop; reverse, backed out to the final thread.
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.fixtures.screw import (ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, ThreadCompliance,
+from screwlfd_drake.tasks.screw_fixture import (ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, ThreadCompliance,
                                            add_screw_fixture)
-from screwlfd_drake.tasks.base import Task, X_E_down
+from screwlfd_drake.tasks.base import Task, TaskWrench, X_E_down
 
 E_ABOVE_S = 0.007            # E on the axis, fingertips 2 mm above the underside
 GRASP_STEP_DEG = 15.0
-DEMO_THREADS = 2.0           # parameters.yaml tasks.screw.threads_remaining_demo
+DEMO_THREADS = 2.0           # paper_parameters.yaml tasks.screw.threads_remaining_demo
 EVAL_THREADS = (1.0, 3.0)    # tasks.screw.threads_remaining_eval
 
 
@@ -33,8 +33,9 @@ def X_SE(grasp_angle=0.0):
 
 class ScrewTask(Task):
     name = "screw"
-    wrench_limits = {"screw": {"force_limit_N": 25.0, "torque_limit_Nm": 3.0,
-                               "tz_limit_Nm": 10.0}}
+    wrench = {"screw": TaskWrench(1.0, 30.0, 0.1, 0.1, 25.0, 3.0, 10.0)}
+    wrench_phases = ("screw", "screw")
+    regrasp = True
     grasp_width = 2 * HEAD_RADIUS
     # Trials start grasped on the pre-inserted screw, in the contact phase.
     starts_in_contact = True

@@ -13,9 +13,14 @@ from typing import Callable, Optional
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
+from screwlfd_drake.tasks.battery_fixture import GEOMETRY
+from screwlfd_drake.tasks.stand_scenarios import X_FB_pivot
+from screwlfd_drake.tasks.battery import START_TILT_DEG, X_BE
 from screwlfd_drake.tasks.base import X_E_down
+from screwlfd_drake.tasks.peg import DEPTH, TIP_IN_P
+from screwlfd_drake.tasks.lock import BLADE, CLEARANCE, FULL_DEPTH, OPEN_ANGLE, TIP_IN_K
 
-CONTACT_N = 2.5   # parameters.yaml contact_detection.force_threshold_N
+CONTACT_N = 2.5   # paper_parameters.yaml contact_detection.force_threshold_N
 
 
 @dataclass
@@ -61,7 +66,6 @@ def _touch(height, speed):
 
 
 def peg_script(task, rng):
-    from screwlfd_drake.tasks.peg import DEPTH, TIP_IN_P
     tip = TIP_IN_P
     # A person lines the peg up over the hole by eye and ends 1.3-1.7 mm off
     # along one side (the other within the 0.5 mm clearance): the peg's
@@ -92,7 +96,6 @@ def peg_script(task, rng):
 
 
 def lock_script(task, rng):
-    from screwlfd_drake.tasks.lock import BLADE, CLEARANCE, FULL_DEPTH, OPEN_ANGLE, TIP_IN_K
     tip = TIP_IN_K
     # A person lines the key up by eye and ends about a millimetre off,
     # across the blade or along it: the blade's rounded tip edge (radius
@@ -121,4 +124,62 @@ def lock_script(task, rng):
                Phase("hold", rng.uniform(0.3, 0.5), press_N=press)])
 
 
-SCRIPTS = {"peg": peg_script, "lock": lock_script}
+# -- battery insertion --------------------------------------------------------
+# Where the top end edge is pushed, past the plate's rest: the plate meets
+# the end face lower down (fixtures/battery.py), so it is pushed back less
+# while the cell is tilted; the cell seated 3 mm, so the seat is ~8 mm.
+COMPRESSION_M = 0.011
+BEYOND_M = 0.002            # commanded past the target: the teacher's hand yields
+
+
+def X_OE_cell(corner_x, corner_z, tilt, corner_y=0.0):
+    """E holding the cell with its negative bottom edge at (corner_x, corner_y, corner_z)."""
+    X = X_FB_pivot(corner_x, corner_z, tilt)
+    X.set_translation(X.translation() + [0.0, corner_y, 0.0])
+    return X @ X_BE()
+
+
+def _corner_z(A, tilt):
+    """Height of the negative bottom edge when E is at A with the given tilt."""
+    return (A @ X_BE().inverse() @ np.array([GEOMETRY.cell_size[0] / 2, 0.0,
+                                             -GEOMETRY.cell_size[2] / 2]))[2]
+
+
+def battery_script(task, rng):
+    g = GEOMETRY
+    h = g.cell_size[2]
+    a0 = np.deg2rad(START_TILT_DEG + rng.uniform(-2.0, 2.0))
+    entry_x = rng.uniform(0.006, 0.012)
+    # The negative edge stays above the 10 mm rim until the miss is corrected.
+    height = rng.uniform(0.013, 0.018)
+    miss = rng.normal(0.0, 0.0015, 2)
+    plate = g.plate_rest_x + COMPRESSION_M + BEYOND_M
+    mid = a0 / 2 + np.deg2rad(rng.uniform(-2.0, 2.0))
+    speed = rng.uniform(0.008, 0.012)
+
+    def at(x, tilt):
+        return lambda A: X_OE_cell(x, _corner_z(A, tilt), tilt)
+
+    def on_plate(tilt):
+        return lambda A: X_OE_cell(plate - h * np.sin(tilt), _corner_z(A, tilt), tilt)
+
+    return [
+        Phase("approach", rng.uniform(1.8, 2.6),
+              lambda A: X_OE_cell(entry_x + miss[0], height, a0, miss[1]),
+              skew=rng.uniform(0.6, 0.9)),
+        Phase("correct", rng.uniform(0.3, 0.5), lambda A: X_OE_cell(entry_x, height, a0),
+              skew=rng.uniform(0.8, 1.2)),
+        Phase("dwell", rng.uniform(0.2, 0.5)),
+        Phase("touch", (height + 0.005) / speed, lambda A: X_OE_cell(entry_x, -0.005, a0),
+              until_contact_N=CONTACT_N),
+        Phase("slide", rng.uniform(1.4, 2.0), lambda A: X_OE_cell(
+            plate - h * np.sin(a0), _corner_z(A, a0), a0), skew=rng.uniform(0.8, 1.3),
+            press_N=rng.uniform(1.5, 2.5)),
+        Phase("tilt", rng.uniform(0.8, 1.2), on_plate(mid), skew=rng.uniform(0.8, 1.2),
+              segment_start=True),
+        Phase("tilt_down", rng.uniform(0.8, 1.2), on_plate(0.0), skew=rng.uniform(0.8, 1.2)),
+        Phase("seat", rng.uniform(1.0, 1.5), at(g.positive_wall_x + g.cell_size[0] - BEYOND_M, 0.0),
+              skew=rng.uniform(0.8, 1.3), segment_start=True),
+        Phase("press", rng.uniform(0.5, 0.8), press_N=rng.uniform(3.0, 4.0)),
+    ]
+

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.controller_config import CartesianAdmittanceConfig
+from screwlfd_drake.controller.config import CartesianAdmittanceConfig
 from screwlfd_drake.systems.cartesian_admittance import CartesianAdmittance
 from screwlfd_drake.systems.modes import AdmittanceMode
 from tests.systems.helpers import advance_ticks, pose, simulator_for, value, wrench

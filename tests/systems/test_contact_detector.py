@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from screwlfd_drake.controller_config import ContactDetectionConfig
+from screwlfd_drake.controller.config import ContactDetectionConfig
 from screwlfd_drake.systems.contact_detector import ContactDetector
 from tests.systems.helpers import advance_ticks, simulator_for, value, wrench
 

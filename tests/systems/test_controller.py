@@ -9,8 +9,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from screwlfd_drake.controller import build_controller, insertion_direction_W
-from screwlfd_drake.controller_config import controller_config_for_task
+from screwlfd_drake.controller.diagram import build_controller, insertion_direction_W
+from screwlfd_drake.controller.config import controller_config_for_task
 from screwlfd_drake.systems.modes import EndReason, SkillMode
 from screwlfd_drake.learning.screw_fit import Primitive
 from tests.systems.toy_world import TOOL_DOWN, HoleWorld, KinematicRobot
@@ -214,7 +214,7 @@ def test_learned_skill_forward_reaches_the_floor_below_the_demonstrated_contact(
     # The demonstration touched at z = 0 and then inserted; the DMP ends a
     # couple of mm off the hole, lands on the surface, and the spiral (its
     # pitch 1.57 mm a turn) has to find the hole, 1 mm in radius for the tip.
-    from screwlfd_drake.controller import build_controller_for_skill
+    from screwlfd_drake.controller.diagram import build_controller_for_skill
     skill = learned_skill
     controller = build_controller_for_skill(skill, "forward", controller_config_for_task("peg"))
     dmp = skill.forward_dmp
@@ -227,7 +227,7 @@ def test_learned_skill_forward_reaches_the_floor_below_the_demonstrated_contact(
 
 
 def test_learned_skill_reverse_extracts_and_returns_to_the_start(learned_skill):
-    from screwlfd_drake.controller import build_controller_for_skill
+    from screwlfd_drake.controller.diagram import build_controller_for_skill
     skill = learned_skill
     controller = build_controller_for_skill(skill, "reverse", controller_config_for_task("peg"))
     X0 = RigidTransform(TOOL_DOWN, [0.0, 0.0, -0.010])
@@ -239,7 +239,7 @@ def test_learned_skill_reverse_extracts_and_returns_to_the_start(learned_skill):
 
 
 def test_tick_times_cover_every_tick():
-    from screwlfd_drake.controller import controller_tick_times
+    from screwlfd_drake.controller.diagram import controller_tick_times
     controller = build_controller("forward", [INSERT], LineDmp((0, 0, -0.02), 3.0))
     times = controller_tick_times(controller, RigidTransform(TOOL_DOWN, [0, 0, 0.1]), np.zeros(6),
                                   ticks=50, warmup_ticks=5)

@@ -1,9 +1,11 @@
 import math
 
 import pytest
+
+from screwlfd_drake.errors import UserError
 from pydrake.common.yaml import yaml_load_typed
 
-from screwlfd_drake.controller_config import ControllerConfig, controller_config_for_task
+from screwlfd_drake.controller.config import ControllerConfig, controller_config_for_task
 
 
 def test_defaults_are_the_published_parameters():
@@ -52,5 +54,5 @@ def test_task_presets_follow_the_task_wrench_table(task, translation, screw, lim
 
 
 def test_unknown_task_is_refused():
-    with pytest.raises(ValueError, match="unknown task"):
+    with pytest.raises(UserError, match="unknown task"):
         controller_config_for_task("cake")

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from screwlfd_drake.controller_config import LoadWeights, ProgressAdmittanceConfig
+from screwlfd_drake.controller.config import LoadWeights, ProgressAdmittanceConfig
 from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
 from screwlfd_drake.learning.screw_fit import Primitive
 from tests.systems.helpers import advance_ticks, simulator_for, value, wrench

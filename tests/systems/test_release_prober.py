@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from screwlfd_drake.controller_config import ReleaseProbingConfig
+from screwlfd_drake.controller.config import ReleaseProbingConfig
 from screwlfd_drake.systems.release_prober import ReleaseProber, orthonormal_pair
 from tests.systems.helpers import advance_ticks, pose, simulator_for, value
 

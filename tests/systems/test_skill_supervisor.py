@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from screwlfd_drake.controller_config import RegraspConfig, SupervisorConfig
+from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import AdmittanceMode, EndReason, PoseSource, SkillMode
 from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
 from tests.systems.helpers import advance_ticks, simulator_for, value

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.math import RollPitchYaw, RotationMatrix
 
-from screwlfd_drake.controller_config import SpiralSearchConfig
+from screwlfd_drake.controller.config import SpiralSearchConfig
 from screwlfd_drake.systems.spiral_search import (
     EXHAUSTED, FOUND, SEARCHING, SpiralSearch, realign_approach_axis)
 from tests.systems.helpers import advance_ticks, pose, simulator_for, value, wrench

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from screwlfd_drake.controller_config import LoadWeights
+from screwlfd_drake.controller.config import LoadWeights
 from screwlfd_drake.wrench import axis_decomposition, lateral_torque_norm, scalar_load
 from tests.systems.helpers import wrench
 

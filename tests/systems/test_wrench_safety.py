@@ -1,6 +1,6 @@
 import pytest
 
-from screwlfd_drake.controller_config import WrenchLimits
+from screwlfd_drake.controller.config import WrenchLimits
 from screwlfd_drake.systems.modes import LimitReason
 from screwlfd_drake.systems.wrench_safety import WrenchSafety
 from tests.systems.helpers import advance_ticks, simulator_for, value, wrench

@@ -1,4 +1,4 @@
-"""The Demonstration type and its file formats (a contract: see DESIGN.md).
+"""The Demonstration type and its file formats (a contract: see docs/design.md).
 
 `.npz` keys, one sample per row (N samples):
   t (N,) s strictly increasing; p_WE (N,3) m; quat_WE (N,4) w,x,y,z unit;
@@ -21,14 +21,14 @@ from typing import Optional
 import numpy as np
 
 from screwlfd_drake import geometry
-from screwlfd_drake.atomic_write import atomic_write
+from screwlfd_drake.demonstrations.atomic_write import atomic_write
 from screwlfd_drake.errors import UserError
 
 CSV_COLUMNS = ["t", "px", "py", "pz", "qw", "qx", "qy", "qz",
                "fx", "fy", "fz", "tx", "ty", "tz"]
 CSV_OPTIONAL = "gripper_closed"
 REQUIRED_KEYS = {"t": 1, "p_WE": 3, "quat_WE": 4, "force_E": 3, "torque_E": 3}
-# One segmentation block at 1 kHz (parameters.yaml: block_length_samples).
+# One segmentation block at 1 kHz (paper_parameters.yaml: segmentation.block_length_samples).
 MIN_SAMPLES = 300
 # |norm(q) - 1| above this is an error rather than rounding to be normalized away.
 QUAT_NORM_TOL = 1e-2

@@ -22,8 +22,14 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.paths import DATA_DIR
+from screwlfd_drake.tasks import TASK_NAMES
+from screwlfd_drake.demonstrations.demonstration import load_demonstration
+from screwlfd_drake.learning.synthetic import random_demonstration
+from screwlfd_drake.baselines.methods import segmentation_method as method
+from screwlfd_drake.evaluation.metrics import score_segmentation
+from screwlfd_drake.baselines import segmentation_awe, segmentation_hgs, segmentation_kts
 
-TASKS = ("peg", "lock", "battery", "screw")
 SYNTHETIC = "synthetic"
 TOLERANCES_S = (0.2, 0.5, 0.8)
 # column -> table header; the F1 columns are higher-better, the others lower-better.
@@ -54,18 +60,14 @@ class DemoScore:
 
 
 def demo_path(task, seed):
-    from screwlfd_drake.paths import DATA_DIR
-
     return DATA_DIR / f"{task}_{seed}.npz"
 
 
 def load_task_demo(task, seed):
     """The demonstration of `task` with `seed` (bundled file, or synthetic)."""
     if task == SYNTHETIC:
-        from screwlfd_drake.learning.synthetic import random_demonstration
 
         return random_demonstration(int(seed))[0]
-    from screwlfd_drake.demonstration import load_demonstration
 
     path = demo_path(task, seed)
     if not path.exists():
@@ -75,14 +77,12 @@ def load_task_demo(task, seed):
 
 def method_function(name):
     """The segment_demonstration(demo) of a registered method."""
-    from screwlfd_drake.commands.segment import method
 
     return method(name)
 
 
 def score_demo(segment_demonstration, demo, method="", task="", seed=-1):
     """DemoScore of one segmentation function on one demonstration with ground truth."""
-    from screwlfd_drake.metrics import score_segmentation
 
     if demo.boundaries is None or not len(demo.boundaries):
         raise UserError(f"{task}_{seed}: the demonstration has no ground-truth boundaries")
@@ -220,7 +220,7 @@ def plot_f1(scores, f, column="f1_0.2"):
 # A tolerance k is k mm in translation and k deg in rotation (the paper pairs
 # 0.2 mm with 0.2 deg for small motions too). A grid whose best value was at
 # its edge was extended until it was not (HGS: down to 0.025).
-# `python -m screwlfd_drake.segmentation_eval choose` (30 seeds, ~2 min) chose
+# `python -m screwlfd_drake.evaluation.segmentation choose` (30 seeds, ~2 min) chose
 # HGS 0.05, KTS 3, AWE 0.5: the defaults of HgsConfig, KtsConfig, AweConfig.
 CANDIDATES = {
     "hgs": ("tolerance", (0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0)),
@@ -231,7 +231,6 @@ CANDIDATES = {
 
 def baseline_with(name, value):
     """segment_demonstration(demo) of baseline `name` with its hyperparameter at `value`."""
-    from screwlfd_drake.baselines import segmentation_awe, segmentation_hgs, segmentation_kts
 
     if name == "kts":
         params = segmentation_kts.KtsConfig(penalty=float(value))
@@ -261,7 +260,7 @@ def choose_hyperparameters(seeds=range(30), names=tuple(CANDIDATES), progress=No
     return out
 
 
-def sensitivity(name, tasks=TASKS, seeds=range(5), progress=None):
+def sensitivity(name, tasks=TASK_NAMES, seeds=range(5), progress=None):
     """Overall means of every column for each candidate value of a baseline, on bundled demos.
 
     For reading how much a table row depends on the hyperparameter; the
@@ -274,10 +273,10 @@ def sensitivity(name, tasks=TASKS, seeds=range(5), progress=None):
 
 
 def main(argv=None):
-    """`python -m screwlfd_drake.segmentation_eval choose [N] | sensitivity NAME`."""
+    """`python -m screwlfd_drake.evaluation.segmentation choose [N] | sensitivity NAME`."""
     import argparse
 
-    p = argparse.ArgumentParser(prog="python -m screwlfd_drake.segmentation_eval")
+    p = argparse.ArgumentParser(prog="python -m screwlfd_drake.evaluation.segmentation")
     sub = p.add_subparsers(dest="what", required=True)
     c = sub.add_parser("choose", help="the hyperparameter search on synthetic demos 0..N-1")
     c.add_argument("n", nargs="?", type=int, default=30)

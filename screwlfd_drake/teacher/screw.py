@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.fixtures.demo_recorder import record
+from screwlfd_drake.teacher.recorder import record
 from screwlfd_drake.tasks.screw import DEMO_THREADS, ScrewTask, X_SE
 from screwlfd_drake.teacher.motion import Tremor, min_jerk
 from screwlfd_drake.teacher.script import CONTACT_N
@@ -181,5 +181,5 @@ def bundle_run(seed):
 
 
 if __name__ == "__main__":
-    from screwlfd_drake.fixtures.demo_recorder import write_bundled
+    from screwlfd_drake.teacher.recorder import write_bundled
     write_bundled("screw", bundle_run)

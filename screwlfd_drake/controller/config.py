@@ -1,6 +1,6 @@
 """Parameters of the skill controller, as dataclasses for `yaml_load_typed`.
 
-Defaults are the paper's published values (`reference/parameters.yaml`)
+Defaults are the paper's published values (data/paper_parameters.yaml)
 wherever the paper gives one; fields the paper leaves open (debounce times,
 the spiral's pressing force, the release probe's dither) carry our own
 defaults, each marked "ours" with the reason.
@@ -11,6 +11,7 @@ filename=...)` or, for one-line user errors, `screwlfd_drake.config_io`.
 
 import math
 from dataclasses import dataclass, field
+from screwlfd_drake.tasks import make_task
 
 
 @dataclass
@@ -160,31 +161,19 @@ class ControllerConfig:
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
 
 
-# The paper's task_wrench table: (weights, limits) per task and phase.
-_TASK_WRENCH = {
-    "peg": ((1.0, 5.0, 0.1, 0.1), (25.0, 2.0, 10.0)),
-    "battery": ((1.5, 10.0, 1.0, 1.0), (25.0, 3.0, 10.0)),
-    "lock_insertion": ((0.5, 1.0, 0.1, 0.1), (25.0, 2.0, 0.6)),
-    "lock_rotation": ((1.0, 30.0, 0.1, 0.1), (25.0, 2.0, 0.6)),
-    "screw": ((1.0, 30.0, 0.1, 0.1), (25.0, 3.0, 10.0)),
-}
-TASKS = ("peg", "battery", "lock", "screw")
-
-
-def _weights(key):
-    return LoadWeights(*_TASK_WRENCH[key][0])
-
-
 def controller_config_for_task(task):
-    """ControllerConfig with the task's load weights, limits and regrasp flag."""
-    if task not in TASKS:
-        raise ValueError(f"unknown task {task!r} (known: {', '.join(TASKS)})")
-    translation_key = "lock_insertion" if task == "lock" else task
-    screw_key = "lock_rotation" if task == "lock" else task
-    force, torque, tz = _TASK_WRENCH[translation_key][1]
+    """ControllerConfig with the task's load weights, limits and regrasp flag.
+
+    `task`: a name of the task registry, or a Task. The translation
+    primitives use the weights of the task's first wrench phase, the screw
+    primitives those of its second; the limits are the first phase's.
+    """
+    if isinstance(task, str):
+        task = make_task(task)
+    translation, screw = (task.wrench[phase] for phase in task.wrench_phases)
     return ControllerConfig(
-        load_translation=_weights(translation_key),
-        load_screw=_weights(screw_key),
-        limits=WrenchLimits(force_limit_N=force, torque_limit_Nm=torque, tz_limit_Nm=tz),
-        regrasp=RegraspConfig(enabled=task == "screw"),
+        load_translation=LoadWeights(*translation.weights),
+        load_screw=LoadWeights(*screw.weights),
+        limits=WrenchLimits(**translation.limits),
+        regrasp=RegraspConfig(enabled=task.regrasp),
     )

@@ -1,43 +1,8 @@
-"""What one simulated trial returns, and how it is saved and plotted.
-
-The time-series log is sampled every `log_period_s`: pose of E in W, the
-measured wrench (Drake order [tx, ty, tz, fx, fy, fz], in E), the progress
-theta of the active primitive, and the supervisor's mode.
-"""
-
-from dataclasses import dataclass, field
-from typing import Dict, List
+"""The paper's execution figure of one trial: pose, wrench, progress and phase over time."""
 
 import numpy as np
 
-
-@dataclass
-class TrialResult:
-    success: bool
-    # Why the trial ended: done, wrench_limit, timeout, ...
-    reason: str
-    duration_s: float
-    peak_force_N: float
-    peak_torque_Nm: float
-    # Largest progress reached per primitive (index -> theta) and the
-    # demonstrated theta_end of each, to show extrapolation past the demo.
-    theta_reached: List[float] = field(default_factory=list)
-    theta_demonstrated: List[float] = field(default_factory=list)
-    wall_time_s: float = 0.0
-    log: Dict[str, np.ndarray] = field(default_factory=dict)
-    # Names of the supervisor modes, indexed by the integers in log["mode"].
-    mode_names: List[str] = field(default_factory=list)
-
-    def summary(self):
-        past = [f"{r:.4g}/{d:.4g}" for r, d in zip(self.theta_reached, self.theta_demonstrated)]
-        return (f"success={self.success} reason={self.reason} duration={self.duration_s:.2f}s "
-                f"peak |F|={self.peak_force_N:.1f} N peak |tau|={self.peak_torque_Nm:.2f} Nm "
-                f"theta reached/demonstrated=[{', '.join(past)}] "
-                f"(simulated in {self.wall_time_s:.1f} s)")
-
-    def save_log(self, path):
-        """The log as .npz (keys as in `log`, plus mode_names)."""
-        np.savez_compressed(path, mode_names=np.array(self.mode_names), **self.log)
+from screwlfd_drake.trial.result import TrialResult
 
 
 def plot_trial(result: TrialResult, path, title=""):

@@ -34,7 +34,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from screwlfd_drake.controller_config import ControllerConfig
+from screwlfd_drake.controller.config import ControllerConfig
 from screwlfd_drake.systems.cartesian_admittance import CartesianAdmittance
 from screwlfd_drake.systems.contact_detector import ContactDetector
 from screwlfd_drake.systems.dmp_source import DmpSource

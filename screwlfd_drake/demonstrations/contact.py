@@ -1,7 +1,7 @@
 """Contact onset from the measured force, and the alignment check at onset.
 
 Onset is the first sample whose force norm reaches the threshold
-(parameters.yaml contact_detection.force_threshold_N = 2.5 N). The alignment
+(paper_parameters.yaml contact_detection.force_threshold_N = 2.5 N). The alignment
 check compares the motion direction over a short window before the onset with
 the one after it.
 

@@ -5,8 +5,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from screwlfd_drake import geometry
-from screwlfd_drake.demonstration import Demonstration
+from screwlfd_drake.demonstrations.demonstration import Demonstration
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.demonstrations.contact import contact_onset_index, last_contact_index
 
 
 def _map_indices(idx, t_old, t_new):
@@ -60,7 +61,6 @@ def contact_phase(demo, threshold_n=None):
     Onset is the first sample with |force_E| >= threshold (2.5 N by default),
     end one past the last such sample. UserError if there is none.
     """
-    from screwlfd_drake.learning.contact import contact_onset_index, last_contact_index
 
     onset = contact_onset_index(demo.force_E, threshold_n)
     return onset, last_contact_index(demo.force_E, threshold_n) + 1

@@ -17,10 +17,13 @@ from dataclasses import dataclass, field
 from typing import Dict, List
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.experiment_config import DIRECTIONS, METHODS, TASKS
+from screwlfd_drake.trial.scenario import DIRECTIONS, METHODS
+from screwlfd_drake.tasks import TASK_NAMES, task_info
+from screwlfd_drake.trial.run import run_trial
+from screwlfd_drake.trial.scenario import DemonstrationSource, load_experiment, validate
+from screwlfd_drake.paths import EXPERIMENTS_DIR
 
 DEMONSTRATIONS = ("complete", "unfinished")
-TASK_LABELS = {"peg": "Peg", "battery": "Bat", "lock": "Lock", "screw": "Scr"}
 
 
 @dataclass
@@ -29,16 +32,13 @@ class TrialSweep:
 
     kind: str = "trials"
     methods: List[str] = field(default_factory=lambda: list(METHODS))
-    tasks: List[str] = field(default_factory=lambda: ["peg", "battery", "lock", "screw"])
+    tasks: List[str] = field(default_factory=lambda: list(TASK_NAMES))
     directions: List[str] = field(default_factory=lambda: list(DIRECTIONS))
     demonstrations: List[str] = field(default_factory=lambda: list(DEMONSTRATIONS))
     # Fraction of the contact phase an unfinished demonstration keeps, per
-    # task: each task-critical phase must be partly observed (the paper); the
-    # same fractions as the trial tests (tests/test_trials*.py). The lock's
-    # 60% holds part of the turn (0.61 of 1.62 rad), the battery's 80% part
-    # of the seat.
+    # task (default: the task registry's).
     unfinished_fraction: Dict[str, float] = field(default_factory=lambda: {
-        "peg": 0.6, "lock": 0.6, "battery": 0.8, "screw": 0.6})
+        name: task_info(name).unfinished_fraction for name in TASK_NAMES})
     trials_per_cell: int = 5
     first_seed: int = 1
     teacher_seed: int = 0
@@ -53,7 +53,7 @@ def check(sweep: TrialSweep, label):
     def bad(name, message):
         raise UserError(f"{label}: {name}: {message}")
 
-    for name, values, known in (("methods", sweep.methods, METHODS), ("tasks", sweep.tasks, TASKS),
+    for name, values, known in (("methods", sweep.methods, METHODS), ("tasks", sweep.tasks, TASK_NAMES),
                                 ("directions", sweep.directions, DIRECTIONS),
                                 ("demonstrations", sweep.demonstrations, DEMONSTRATIONS)):
         if not values:
@@ -84,25 +84,28 @@ def cells(sweep: TrialSweep):
             for seed in range(sweep.first_seed, sweep.first_seed + sweep.trials_per_cell)]
 
 
+def experiment_for(sweep: TrialSweep, cell):
+    """The Experiment of one cell: the task's own experiment YAML (its station
+    and controller settings) with the sweep's method, seed and demonstration."""
+    method, task, direction, demonstration, seed = cell
+    fraction = sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
+    e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
+    e.method, e.randomization_seed = method, seed
+    e.demonstration = DemonstrationSource(teacher_seed=sweep.teacher_seed, unfinished=fraction)
+    if sweep.duration_s > 0:
+        e.simulation.duration_s = e.controller.supervisor.timeout_s = sweep.duration_s
+    return validate(e)
+
+
 def _run_one(job):
     """One trial in a worker: its summary row (never raises; a crash is a row too)."""
-    sweep, (method, task, direction, demonstration, seed) = job
-    from screwlfd_drake.experiment import run_trial
-    from screwlfd_drake.experiment_config import DemonstrationSource, load_experiment, validate
-    from screwlfd_drake.paths import EXPERIMENTS_DIR
+    sweep, cell = job
+    method, task, direction, demonstration, seed = cell
     fraction = sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
     row = {"method": method, "task": task, "direction": direction,
            "demonstration": demonstration, "seed": seed, "unfinished_fraction": fraction}
     try:
-        # The task's own experiment (its station and controller settings), with
-        # the sweep's method, seed and demonstration.
-        e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
-        e.method, e.randomization_seed = method, seed
-        e.demonstration = DemonstrationSource(teacher_seed=sweep.teacher_seed, unfinished=fraction)
-        if sweep.duration_s > 0:
-            e.simulation.duration_s = sweep.duration_s
-        e = validate(e)
-        r = run_trial(e)
+        r = run_trial(experiment_for(sweep, cell))
         row.update(success=r.success, reason=r.reason, duration_s=round(r.duration_s, 3),
                    peak_force_N=round(r.peak_force_N, 2), peak_torque_Nm=round(r.peak_torque_Nm, 3),
                    theta_reached=" ".join(f"{x:.4g}" for x in r.theta_reached),
@@ -141,7 +144,7 @@ def table(rows, sweep: TrialSweep, demonstration):
     """The paper's table (markdown) of one demonstration kind: successes / trials."""
     tasks = sweep.tasks
     head = "| Method | " + " | ".join(
-        f"{d[:3].title()} {TASK_LABELS[t]}" for d in sweep.directions for t in tasks) + " | " + \
+        f"{d[:3].title()} {task_info(t).label}" for d in sweep.directions for t in tasks) + " | " + \
         " | ".join(f"{d.title()} total" for d in sweep.directions) + " |"
     lines = [head, "|" + "---|" * (1 + len(tasks) * len(sweep.directions) + len(sweep.directions))]
     for method in sweep.methods:
@@ -209,7 +212,7 @@ def _plot(rows, sweep):
                 rates.append(np.mean([bool(r["success"]) for r in sel]) if sel else 0.0)
             ax.bar(np.arange(len(groups)) + k * width, rates, width, label=method)
         ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2)
-        ax.set_xticklabels([f"{d[:3]}\n{TASK_LABELS[t]}" for d, t in groups], fontsize=8)
+        ax.set_xticklabels([f"{d[:3]}\n{task_info(t).label}" for d, t in groups], fontsize=8)
         ax.set_ylim(0, 1.05)
         ax.set_ylabel("success rate")
         ax.set_title(f"{demonstration} demonstration")

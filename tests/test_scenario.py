@@ -1,7 +1,7 @@
 import pytest
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.experiment_config import load_experiment
+from screwlfd_drake.trial.scenario import load_experiment
 
 
 def write(tmp_path, text):
@@ -27,7 +27,11 @@ def test_loads_and_resolves_relative_demo(tmp_path):
     ("simulation: {duration_s: -1}", "simulation.duration_s: must be positive"),
     ("simulaton: {duration_s: 1}", "simulaton: unknown field"),
     ("randomization_seed: one", "randomization_seed: expected an integer"),
-    ("base_dir: /tmp", "base_dir: not a YAML field"),
+    ("base_dir: /tmp", "base_dir: unknown field"),
+    ("", "empty experiment"),
+    ("controller: {admittance_6d: {B_diag: [1, 2, 3]}}",
+     "controller.admittance_6d.B_diag: expected 6 numbers, got 3"),
+    ("simulation: {duration_s: .nan}", "simulation.duration_s: expected a finite number"),
 ])
 def test_bad_experiments_name_the_field(tmp_path, text, message):
     with pytest.raises(UserError, match=message):
@@ -35,15 +39,15 @@ def test_bad_experiments_name_the_field(tmp_path, text, message):
 
 
 def test_controller_overrides_layer_over_the_task_defaults(tmp_path):
-    from screwlfd_drake.experiment_config import controller_config
     e = load_experiment(write(tmp_path, "task: lock\n"
                                         "controller: {admittance_6d: {B_diag: [80, 80, 80, 3, 3, 3]}}"))
-    config = controller_config(e)
+    config = e.controller
     assert config.admittance_6d.B_diag == [80, 80, 80, 3, 3, 3]
     # Without overrides: the simulated station's adjustment, and on hardware the paper's.
-    plain = load_experiment(write(tmp_path, "task: lock"))
-    assert controller_config(plain).admittance_6d.B_diag[:3] == [120, 120, 120]
-    assert controller_config(plain, simulated=False).admittance_6d.B_diag[:3] == [40, 40, 40]
+    path = write(tmp_path, "task: lock\nsimulation: {duration_s: 33}")
+    assert load_experiment(path).controller.admittance_6d.B_diag[:3] == [120, 120, 120]
+    assert load_experiment(path, simulated=False).controller.admittance_6d.B_diag[:3] == [40, 40, 40]
+    assert load_experiment(path).controller.supervisor.timeout_s == 33
     # The lock's own limits and weights are kept where nothing overrides them.
     assert config.limits.tz_limit_Nm == 0.6
     assert config.load_screw.kT_par == 30.0
@@ -58,11 +62,13 @@ def test_bad_controller_overrides_name_the_field(tmp_path, text, message):
         load_experiment(write(tmp_path, text))
 
 
-def test_station_overrides(tmp_path):
-    from screwlfd_drake.experiment_config import station_config
+def test_station_and_learning_sections_are_typed(tmp_path):
     e = load_experiment(write(tmp_path, "station: {point_contact_stiffness: 10000, "
-                                        "ft_sensor: {lowpass_cutoff_hz: 50}}"))
-    config = station_config(e)
+                                        "ft_sensor: {lowpass_cutoff_hz: 50}}\n"
+                                        "learning: {segmentation: {block_length_samples: 200}}"))
+    assert e.learning.segmentation.block_length_samples == 200
+    assert e.learning.segmentation.cos_threshold_rotation == 0.9
+    config = e.station
     assert config.point_contact_stiffness == 10000 and config.ft_sensor.lowpass_cutoff_hz == 50
     with pytest.raises(UserError, match="station.ft_sensor.cutoff: unknown field"):
         load_experiment(write(tmp_path, "station: {ft_sensor: {cutoff: 50}}"))

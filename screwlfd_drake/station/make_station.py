@@ -1,0 +1,98 @@
+"""make_station: the simulated or the real station, behind one port list.
+
+    in  panda.position, hand.command
+    out panda.state_estimated, X_WE_measured, wrench_E_measured, hand.state
+
+`make_station(builder, config, hardware=False, ...)` adds the station to
+`builder` and returns a `Station`; the caller wires the same ports either
+way and never branches: `station.prepare(simulator)` sets the start state
+(simulation) or the real-time pacing (hardware), `station.on_step(context)`
+runs what must happen every step (the simulated grasp welds). The plant is
+there only in simulation (`station.sim`), for the task's success check.
+"""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.station.config import StationConfig
+from screwlfd_drake.station.hardware_station import build_hardware_station
+from screwlfd_drake.station.sim_station import build_sim_station
+from screwlfd_drake.station.loopback_driver import (build_loopback_driver, publish_first_messages)
+
+
+@dataclass
+class Station:
+    diagram: object          # the station subsystem with the port list above
+    q0: np.ndarray           # the arm's joint positions at the start
+    hardware: bool
+    sim: object = None       # sim_station.SimStation (simulation only)
+    lcm: object = None       # the LCM the hardware station talks on
+    realtime_rate: float = 1.0
+
+    @property
+    def visualizer(self):
+        return self.sim.visualizer if self.sim is not None else None
+
+    def prepare(self, simulator):
+        """Before the first step: start state (simulation) or pacing (hardware)."""
+        if self.sim is not None:
+            self.sim.set_initial_state(simulator.get_mutable_context())
+            self.sim.grasp.install(simulator)
+        else:
+            simulator.set_target_realtime_rate(self.realtime_rate)
+
+    def on_step(self, root_context):
+        if self.sim is not None:
+            self.sim.grasp.sync(root_context)
+
+
+def make_station(builder, config: StationConfig = None, hardware=False, *, task=None, X_WO=None,
+                 reverse=False, meshcat=None, lcm=None, q0=None, loopback=False):
+    """Adds a station to `builder`.
+
+    Simulation: `task` with its fixture at the true pose `X_WO`, E starting
+    at the task's start (`reverse`: at the done state). Hardware: on `lcm`
+    (default: the network LCM, or memq:// with `loopback`, where a stand-in
+    driver answers from `q0`); `q0` is read from the arm's first status if
+    not given.
+    """
+    config = config or StationConfig()
+    if not hardware:
+        sim = build_sim_station(task, X_WO, config=config, reverse=reverse, meshcat=meshcat,
+                                builder=builder)
+        return Station(sim.diagram, sim.q0, False, sim=sim)
+    from pydrake.lcm import DrakeLcm
+    from pydrake.systems.lcm import LcmInterfaceSystem
+    hw = config.hardware
+    if lcm is None:
+        lcm = DrakeLcm("memq://") if loopback else DrakeLcm()
+    if q0 is None:
+        if loopback:
+            raise UserError("a loopback run needs the joint positions to start at (q0)")
+        q0 = wait_for_joint_positions(lcm, hw.panda_status_channel)
+    builder.AddSystem(LcmInterfaceSystem(lcm))
+    diagram = builder.AddSystem(build_hardware_station(lcm, hw))
+    if loopback:
+        builder.AddSystem(build_loopback_driver(lcm, hw, q0))
+        publish_first_messages(lcm, hw, q0)
+    return Station(diagram, np.asarray(q0, float), True, lcm=lcm)
+
+
+def wait_for_joint_positions(lcm, channel, timeout_s=5.0):
+    """The arm's joint positions from its first status message on `channel`."""
+    from drake import lcmt_panda_status
+    received = []
+    # (pydrake's Subscribe keeps the subscription for the LCM's lifetime; later
+    # messages only append to a list nobody reads.)
+    lcm.Subscribe(channel, lambda data: received.append(
+        np.array(lcmt_panda_status.decode(data).joint_position)))
+    deadline = time.monotonic() + timeout_s
+    while not received and time.monotonic() < deadline:
+        lcm.HandleSubscriptions(50)
+    if not received:
+        raise UserError(f"no robot status on LCM channel {channel} within {timeout_s:.0f} s "
+                        "(is drake-franka-driver running?)")
+    return received[0]
