@@ -75,10 +75,8 @@ def python_share(task_name, seed):
 
 
 def run(quick):
-    import os
-    # Real-time factors scale with what else the 2 cores are doing.
-    rows = [("load average (1 min) when the section started", f"{os.getloadavg()[0]:.2f}"),
-            ("DiffIK stage alone (controller side, 1 kHz)",
+    # (The load average, beside the CPU calibration, is the command's first row.)
+    rows = [("DiffIK stage alone (controller side, 1 kHz)",
              f"{diff_ik_rtf(1.0 if quick else 3.0):.1f}x real time")]
     for name in TASKS:
         rows.append((f"{name}: station alone, arm held still (1 ms SAP, F/T, hand)",

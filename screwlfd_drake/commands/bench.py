@@ -5,6 +5,7 @@ import platform
 import time
 
 from screwlfd_drake.bench import SECTIONS
+from screwlfd_drake.bench.calibration import calibration_rows
 from screwlfd_drake.errors import UserError
 
 
@@ -32,7 +33,9 @@ def run(args):
                 continue
             raise
         print(f"## {mod.TITLE}\n", flush=True)
-        rows = mod.run(quick=args.quick)
+        # Each section's own calibration: the load of a shared machine drifts
+        # between sections.
+        rows = calibration_rows() + mod.run(quick=args.quick)
         block = ["| figure | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in rows]
         print("\n".join(block) + "\n", flush=True)
         lines += [f"## {mod.TITLE}", ""] + block + [""]
