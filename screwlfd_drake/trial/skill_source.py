@@ -1,6 +1,6 @@
 """From an experiment's demonstration to the Skill its method executes.
 
-    demonstration (file, or the task's bundled teacher demo) ─► truncate to
+    demonstration (file, or the task's teacher demo of that seed) ─► truncate to
     `unfinished` ─► learn() with the experiment's LearningConfig ─► Skill,
     then the method's changes:
 
@@ -23,13 +23,16 @@ from screwlfd_drake.baselines.twist_primitives import twist_skill
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.demonstrations.editing import truncate
 from screwlfd_drake.learning.skill import learn
-from screwlfd_drake.tasks import bundled_demonstration_path, make_task
+from screwlfd_drake.tasks import make_task
+from screwlfd_drake.teacher.cache import teacher_demonstration_path
 from screwlfd_drake.trial.scenario import Experiment, resolve
 
 
 def demonstration_path(e: Experiment):
+    """The file, or teacher seed's bundled demonstration, or its cached recording
+    (recorded by the simulated teacher on first use: teacher/cache.py)."""
     src = e.demonstration
-    return resolve(e, src.file) if src.file else bundled_demonstration_path(e.task,
+    return resolve(e, src.file) if src.file else teacher_demonstration_path(e.task,
                                                                             src.teacher_seed)
 
 
