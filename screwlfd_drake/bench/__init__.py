@@ -5,4 +5,4 @@ list[tuple[str, str]]`, rows of (figure, value with its unit). Speed lives
 here, never in timed tests.
 """
 
-SECTIONS = ["learning", "simulation", "tasks", "controller"]
+SECTIONS = ["learning", "simulation", "tasks", "controller", "trials"]

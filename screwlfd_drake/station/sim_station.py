@@ -97,21 +97,13 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     held = task.held_bodies(plant)
     for X_EH in task.grasp_poses():
         grasp.add_candidate(held[0], X_EH)
-    # (GetJointActuatorIndices is empty before Finalize, so look them up by index.)
-    actuators = [plant.get_mutable_joint_actuator(JointActuatorIndex(i))
-                 for i in range(plant.num_actuators())]
-    arm = [a for a in actuators if a.model_instance() == panda.arm]
-    for a, kp, kd in zip(arm, config.joint_stiffness, config.joint_damping):
-        a.set_controller_gains(PdControllerGains(p=kp, d=kd))
-    for a in actuators:
-        if a.model_instance() == panda.hand:
-            a.set_controller_gains(PdControllerGains(p=config.finger_stiffness, d=config.finger_damping))
+    set_panda_gains(plant, panda, config)
     plant.Finalize()
-    _filter_collisions(plant, scene_graph, panda, held)
+    filter_collisions(plant, scene_graph, panda, held)
 
     task.add_systems(inner, plant)
-    _add_joint_command(inner, plant, panda, config)
-    _add_load_compensation(inner, plant, panda)
+    add_joint_command(inner, plant, panda, config)
+    add_load_compensation(inner, plant, panda)
     hand = inner.AddSystem(HandDriver(task.grasp_width))
     inner.Connect(plant.get_state_output_port(panda.hand), hand.GetInputPort("finger_state"))
     inner.Connect(hand.GetOutputPort("finger_desired_state"),
@@ -151,7 +143,20 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     return station
 
 
-def _add_joint_command(builder, plant, panda, config):
+def set_panda_gains(plant, panda, config):
+    """The implicit joint PD of the arm and the fingers; before Finalize."""
+    # (GetJointActuatorIndices is empty before Finalize, so look them up by index.)
+    actuators = [plant.get_mutable_joint_actuator(JointActuatorIndex(i))
+                 for i in range(plant.num_actuators())]
+    arm = [a for a in actuators if a.model_instance() == panda.arm]
+    for a, kp, kd in zip(arm, config.joint_stiffness, config.joint_damping):
+        a.set_controller_gains(PdControllerGains(p=kp, d=kd))
+    for a in actuators:
+        if a.model_instance() == panda.hand:
+            a.set_controller_gains(PdControllerGains(p=config.finger_stiffness, d=config.finger_damping))
+
+
+def add_joint_command(builder, plant, panda, config):
     """panda.position -> the arm's desired state [q_cmd, v_desired].
 
     v_desired is zero by default: the PD's damping then brakes every motion,
@@ -176,7 +181,7 @@ def _add_joint_command(builder, plant, panda, config):
     builder.ConnectInput(index, velocity.get_input_port())
 
 
-def _add_load_compensation(builder, plant, panda):
+def add_load_compensation(builder, plant, panda):
     """Feed-forward of the hand's weight on the arm joints, as Franka does for a
     configured end-effector load (the arm's own gravity is off altogether)."""
     gravity = builder.AddSystem(InverseDynamics(
@@ -190,7 +195,7 @@ def _add_load_compensation(builder, plant, panda):
     builder.Connect(to_arm.get_output_port(), plant.get_actuation_input_port(panda.arm))
 
 
-def _filter_collisions(plant, scene_graph, panda, held):
+def filter_collisions(plant, scene_graph, panda, held):
     """The robot never collides with itself; fingers and hand never with what they hold."""
     robot = [plant.get_body(i) for m in (panda.arm, panda.hand) for i in plant.GetBodyIndices(m)]
     robot_set = plant.CollectRegisteredGeometries(robot)

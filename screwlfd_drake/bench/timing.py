@@ -1,0 +1,107 @@
+"""Wall time inside our Python LeafSystems, per system class, without cProfile.
+
+`with CallbackTimer() as timer:` replaces, on every LeafSystem subclass of
+screwlfd_drake, each method defined in the class body by a wrapper that
+accumulates its exclusive wall time under the class name (a callback that
+Evals another of our systems' ports is charged only its own part). Systems
+must be BUILT inside the block: Drake keeps the bound method it was given at
+port declaration, so only systems constructed while the wrappers are in
+place are timed. `timer.time(key, fn)` wraps any other callable (e.g. the
+simulator monitor).
+
+What a callback spends in C++ on its own behalf (a plant query it Evals)
+counts as its time; the wrappers' own cost is estimated from the call count
+(`overhead_s`) and reported apart, not subtracted.
+"""
+
+import importlib
+import inspect
+import pkgutil
+import time
+from collections import defaultdict
+
+from pydrake.systems.framework import LeafSystem
+
+import screwlfd_drake
+
+_SKIPPED_PACKAGES = ("screwlfd_drake.bench", "screwlfd_drake.commands")
+
+
+def _import_all():
+    for info in pkgutil.walk_packages(screwlfd_drake.__path__, "screwlfd_drake."):
+        if not info.name.startswith(_SKIPPED_PACKAGES):
+            try:
+                importlib.import_module(info.name)
+            except ImportError:
+                pass   # an optional dependency (e.g. plotting) missing: not a system
+
+
+def _our_leaf_systems():
+    seen, todo = [], list(LeafSystem.__subclasses__())
+    while todo:
+        cls = todo.pop()
+        todo.extend(cls.__subclasses__())
+        if cls.__module__.startswith("screwlfd_drake.") and cls not in seen:
+            seen.append(cls)
+    return seen
+
+
+class CallbackTimer:
+    def __init__(self):
+        self.seconds = defaultdict(float)
+        self.calls = defaultdict(int)
+        self._stack = []
+        self._patched = []
+
+    def time(self, key, fn):
+        """fn wrapped so that its exclusive wall time counts under `key`."""
+        stack, seconds, calls = self._stack, self.seconds, self.calls
+        clock = time.perf_counter
+
+        def timed(*args, **kwargs):
+            start = clock()
+            stack.append(0.0)
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                elapsed = clock() - start
+                seconds[key] += elapsed - stack.pop()
+                calls[key] += 1
+                if stack:
+                    stack[-1] += elapsed
+        return timed
+
+    def __enter__(self):
+        _import_all()
+        for cls in _our_leaf_systems():
+            for name, value in list(vars(cls).items()):
+                if inspect.isfunction(value) and not name.startswith("__"):
+                    setattr(cls, name, self.time(cls.__name__, value))
+                    self._patched.append((cls, name, value))
+        return self
+
+    def __exit__(self, *exc):
+        for cls, name, value in self._patched:
+            setattr(cls, name, value)
+        self._patched.clear()
+        return False
+
+    def reset(self):
+        self.seconds.clear()
+        self.calls.clear()
+
+    @property
+    def total_s(self):
+        return sum(self.seconds.values())
+
+    def overhead_s(self):
+        """Estimated cost of the wrappers themselves over all calls so far."""
+        probe = self.time("_probe", lambda: None)
+        n = 20000
+        start = time.perf_counter()
+        for _ in range(n):
+            probe()
+        per_call = (time.perf_counter() - start) / n
+        self.seconds.pop("_probe")
+        self.calls.pop("_probe")
+        return per_call * sum(self.calls.values())
