@@ -20,6 +20,7 @@ from typing import Dict, List
 import numpy as np
 
 from screwlfd_drake.systems.modes import EndReason, SkillMode
+from screwlfd_drake.units import progress_text
 
 
 @dataclass
@@ -38,12 +39,18 @@ class TrialResult:
     log: Dict[str, np.ndarray] = field(default_factory=dict)
     # Names of the supervisor modes, indexed by the integers in log["mode"].
     mode_names: List[str] = field(default_factory=list)
+    # Per primitive 'translation' (theta in m) or 'screw' (rad), and the
+    # WrenchLimits the controller ran under (force_limit_N, ...), for plots.
+    primitive_kinds: List[str] = field(default_factory=list)
+    wrench_limits: Dict[str, float] = field(default_factory=dict)
 
     def summary(self):
-        past = [f"{r:.4g}/{d:.4g}" for r, d in zip(self.theta_reached, self.theta_demonstrated)]
-        return (f"success={self.success} reason={self.reason} duration={self.duration_s:.2f}s "
+        kinds = self.primitive_kinds or [""] * len(self.theta_reached)
+        past = [f"{progress_text(k, r)} / {progress_text(k, d)}"
+                for k, r, d in zip(kinds, self.theta_reached, self.theta_demonstrated)]
+        return (f"success={self.success} reason={self.reason} duration={self.duration_s:.2f} s "
                 f"peak |F|={self.peak_force_N:.1f} N peak |tau|={self.peak_torque_Nm:.2f} Nm "
-                f"theta reached/demonstrated=[{', '.join(past)}] "
+                f"progress reached / demonstrated=[{', '.join(past)}] "
                 f"(simulated in {self.wall_time_s:.1f} s)")
 
     def save_log(self, path):
@@ -87,7 +94,10 @@ def trial_result(e, skill, log, reason, success, duration_s, wall, state_ok=True
         peak_torque_Nm=float(np.max(np.linalg.norm(wrench[:, :3], axis=1))) if n else 0.0,
         theta_reached=[progress_reached(log, k) for k in range(len(primitives))],
         theta_demonstrated=[float(abs(p.theta_end)) for p in primitives],
-        wall_time_s=wall, log=log, mode_names=[m.name for m in SkillMode])
+        wall_time_s=wall, log=log, mode_names=[m.name for m in SkillMode],
+        primitive_kinds=[p.kind for p in primitives],
+        wrench_limits={k: float(getattr(e.controller.limits, k))
+                       for k in ("force_limit_N", "torque_limit_Nm", "tz_limit_Nm")})
 
 
 def _end_reason(td, context):
