@@ -91,10 +91,12 @@ def run(args):
     if args.json:
         summary = {k: getattr(result, k) for k in (
             "success", "reason", "duration_s", "peak_force_N", "peak_torque_Nm",
-            "theta_reached", "theta_demonstrated", "wall_time_s")}
+            "theta_reached", "theta_demonstrated", "wall_time_s", "fault")}
         print(json.dumps(summary))
     else:
         print(f"{e.task} {e.direction}: {result.summary()}")
+        if result.fault:
+            print(f"  station fault: {result.fault}; the arm was held")
         for name, path in (("replay", html), ("plot", plot), ("log", log)):
             if path:
                 print(f"  {name}: {path}")

@@ -48,6 +48,13 @@ class HardwareStationConfig:
     # How long initialization waits for the first arm status and sensor
     # message, so that no tick ever sees the subscribers' empty defaults.
     wait_for_first_message_s: float = 5.0
+    # The watchdog (station/watchdog.py): the oldest a stream's newest
+    # message may be before the station holds. Arm and sensor stream at
+    # 1 kHz; a gripper bridge reports at tens of Hz and its state only
+    # changes on grasps, so it gets more room.
+    panda_status_max_age_s: float = 0.02
+    ft_max_age_s: float = 0.02
+    hand_status_max_age_s: float = 0.1
 
 
 @dataclass

@@ -7,6 +7,11 @@ frame, for the commanded pose), so nothing is touching it. It talks
 the same LCM messages as the real drivers, so the hardware station and
 everything above it run unchanged; use it on `DrakeLcm("memq://")`, which
 never touches the network.
+
+Its status and sensor messages go out on a wire of their own (a second
+memq:// LCM) and reach the station through a StreamRelay, whose switches
+(`StreamSwitch`: pause, delay or rewind a channel for a while) stand in for
+a driver or a cable that fails.
 """
 
 import numpy as np
@@ -16,6 +21,7 @@ from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
 from pydrake.systems.primitives import ConstantVectorSource, Multiplexer
 from screwlfd_drake.station.hardware_station import tool_mass_properties
 from screwlfd_drake.station.panda import X_FLANGE_SENSOR, X_link8_E, make_control_plant
+from screwlfd_drake.station.stream_relay import StreamRelay
 
 
 class FreeToolSensor(LeafSystem):
@@ -55,14 +61,17 @@ class FreeToolSensor(LeafSystem):
         msg.tx, msg.ty, msg.tz = (float(x) for x in tau_S)
 
 
-def build_loopback_driver(lcm, config, q0, period=1e-3, publish_sensor=True):
+def build_loopback_driver(lcm, config, q0, period=1e-3, publish_sensor=True, switches=()):
     """Diagram publishing arm and hand status for the commands on `lcm`.
 
     q0: what the arm reports before its first command. publish_sensor: also
-    the free tool's sensor message (off: the caller publishes its own). Returns the Diagram;
-    add it beside the hardware station (and an LcmInterfaceSystem) in one
-    builder.
+    the free tool's sensor message (off: the caller publishes its own).
+    switches: StreamSwitches applied to the status and sensor channels.
+    Returns the Diagram; add it beside the hardware station (and an
+    LcmInterfaceSystem) in one builder.
     """
+    from pydrake.lcm import DrakeLcm
+    wire = DrakeLcm("memq://")
     from drake import (lcmt_force_torque, lcmt_panda_command, lcmt_panda_status,
                        lcmt_schunk_wsg_command, lcmt_schunk_wsg_status)
     from pydrake.manipulation import (PandaCommandReceiver, PandaControlMode, PandaStatusSender,
@@ -82,14 +91,14 @@ def build_loopback_driver(lcm, config, q0, period=1e-3, publish_sensor=True):
                  "torque_commanded", "torque_measured", "torque_external"):
         b.Connect(zeros.get_output_port(), status.GetInputPort(name))
     b.Connect(status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
-        config.panda_status_channel, lcmt_panda_status, lcm, publish_period=period,
+        config.panda_status_channel, lcmt_panda_status, wire, publish_period=period,
         use_cpp_serializer=True)).get_input_port())
 
     if publish_sensor:
         sensor = b.AddSystem(FreeToolSensor())
         b.Connect(receiver.get_output_port(), sensor.get_input_port())
         b.Connect(sensor.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
-            config.ft_channel, lcmt_force_torque, lcm, publish_period=period)).get_input_port())
+            config.ft_channel, lcmt_force_torque, wire, publish_period=period)).get_input_port())
 
     hand_commands = b.AddSystem(LcmSubscriberSystem.Make(
         config.hand_command_channel, lcmt_schunk_wsg_command, lcm, use_cpp_serializer=True))
@@ -103,8 +112,10 @@ def build_loopback_driver(lcm, config, q0, period=1e-3, publish_sensor=True):
     b.Connect(hand_state.get_output_port(), hand_status.GetInputPort("u0"))
     b.Connect(hand.GetOutputPort("force_limit"), hand_status.GetInputPort("u1"))
     b.Connect(hand_status.get_output_port(), b.AddSystem(LcmPublisherSystem.Make(
-        config.hand_status_channel, lcmt_schunk_wsg_status, lcm, publish_period=period,
+        config.hand_status_channel, lcmt_schunk_wsg_status, wire, publish_period=period,
         use_cpp_serializer=True)).get_input_port())
+    b.AddSystem(StreamRelay(wire, lcm, [config.panda_status_channel, config.ft_channel,
+                                        config.hand_status_channel], switches, period))
     diagram = b.Build()
     diagram.set_name("loopback_driver")
     return diagram

@@ -12,7 +12,7 @@ there only in simulation (`station.sim`), for the task's success check.
 """
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -21,6 +21,28 @@ from screwlfd_drake.station.config import StationConfig
 from screwlfd_drake.station.hardware_station import build_hardware_station
 from screwlfd_drake.station.sim_station import build_sim_station
 from screwlfd_drake.station.loopback_driver import (build_loopback_driver, publish_first_messages)
+from screwlfd_drake.station.watchdog import FaultKind, Stream
+
+
+@dataclass
+class Loopback:
+    """`make_station(..., loopback=Loopback(...))`: the stand-in driver with
+    StreamSwitches on its streams (`loopback=True` is Loopback())."""
+
+    switches: list = field(default_factory=list)
+
+
+@dataclass
+class StationFault:
+    """A hardware station's latched watchdog fault."""
+
+    channel: str          # the LCM channel, e.g. FT_SENSOR
+    kind: str             # stale | backwards
+    age_s: float          # the stream's age when it was caught
+    t: float = float("nan")   # station time of the fault (when known)
+
+    def __str__(self):
+        return f"{self.channel} {self.kind} (last new message {self.age_s * 1e3:.1f} ms before)"
 
 
 @dataclass
@@ -31,6 +53,7 @@ class Station:
     sim: object = None       # sim_station.SimStation (simulation only)
     lcm: object = None       # the LCM the hardware station talks on
     realtime_rate: float = 1.0
+    channels: dict = None    # hardware: watchdog.Stream -> its LCM channel name
 
     @property
     def visualizer(self):
@@ -48,6 +71,18 @@ class Station:
         if self.sim is not None:
             self.sim.grasp.sync(root_context)
 
+    def fault(self, root_context):
+        """The watchdog's StationFault, or None (always None in simulation)."""
+        if not self.hardware:
+            return None
+        context = self.diagram.GetMyContextFromRoot(root_context)
+        code = int(self.diagram.GetOutputPort("fault").Eval(context)[0])
+        if code == Stream.NONE:
+            return None
+        kind = FaultKind(int(self.diagram.GetOutputPort("fault_kind").Eval(context)[0]))
+        age = float(self.diagram.GetOutputPort("fault_age").Eval(context)[0])
+        return StationFault(self.channels[Stream(code)], kind.name.lower(), age)
+
 
 def make_station(builder, config: StationConfig = None, hardware=False, *, task=None, X_WO=None,
                  reverse=False, meshcat=None, lcm=None, q0=None, loopback=False):
@@ -57,7 +92,7 @@ def make_station(builder, config: StationConfig = None, hardware=False, *, task=
     at the task's start (`reverse`: at the done state). Hardware: on `lcm`
     (default: the network LCM, or memq:// with `loopback`, where a stand-in
     driver answers from `q0`); `q0` is read from the arm's first status if
-    not given.
+    not given. `loopback` may be a Loopback with stream switches.
     """
     config = config or StationConfig()
     if not hardware:
@@ -76,9 +111,12 @@ def make_station(builder, config: StationConfig = None, hardware=False, *, task=
     builder.AddSystem(LcmInterfaceSystem(lcm))
     diagram = builder.AddSystem(build_hardware_station(lcm, hw))
     if loopback:
-        builder.AddSystem(build_loopback_driver(lcm, hw, q0))
+        switches = loopback.switches if isinstance(loopback, Loopback) else ()
+        builder.AddSystem(build_loopback_driver(lcm, hw, q0, switches=switches))
         publish_first_messages(lcm, hw, q0)
-    return Station(diagram, np.asarray(q0, float), True, lcm=lcm)
+    channels = {Stream.PANDA_STATUS: hw.panda_status_channel, Stream.FT_SENSOR: hw.ft_channel,
+                Stream.HAND_STATUS: hw.hand_status_channel}
+    return Station(diagram, np.asarray(q0, float), True, lcm=lcm, channels=channels)
 
 
 def wait_for_joint_positions(lcm, channel, timeout_s=5.0):

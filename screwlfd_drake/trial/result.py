@@ -31,6 +31,8 @@ class TrialResult:
     duration_s: float
     peak_force_N: float
     peak_torque_Nm: float
+    # Hardware, reason stale_input: the watchdog's fault (channel, kind, age).
+    fault: str = ""
     # Largest progress reached per primitive (index -> theta) and the
     # demonstrated theta_end of each, to show extrapolation past the demo.
     theta_reached: List[float] = field(default_factory=list)
@@ -153,9 +155,15 @@ def judge_simulated(td, skill, context, wall, released_clear=None):
 
 
 def judge_hardware(td, skill, context, wall):
-    """The TrialResult of a hardware trial: the controller's own verdict."""
+    """The TrialResult of a hardware trial: the controller's own verdict, or
+    `stale_input` (failed, the channel in `fault`) if the station's watchdog
+    faulted, whatever the controller said."""
     reason = _end_reason(td, context)
     log = collect_log(td.loggers, context)
-    return trial_result(td.experiment, skill, log, reason, reason == EndReason.COMPLETED,
-                        context.get_time(), wall)
+    result = trial_result(td.experiment, skill, log, reason, reason == EndReason.COMPLETED,
+                          context.get_time(), wall)
+    fault = td.station.fault(context)
+    if fault is not None:
+        result.success, result.reason, result.fault = False, "stale_input", str(fault)
+    return result
 

@@ -100,13 +100,28 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
     controller's own verdict (the skill completed); the person at the robot
     confirms the task. q0: the arm's joint positions now, read from the
     driver's status if None (a loopback run must give them). With
-    `loopback=True` a stand-in driver answers on an in-process LCM.
+    `loopback=True` (or a make_station.Loopback with stream switches) a
+    stand-in driver answers on an in-process LCM. The run stops at the tick
+    the station's watchdog faults (the station then holds the arm): reason
+    `stale_input`, the channel in `fault`.
     """
     skill = skill if skill is not None else learn_experiment_skill(e)
     td = build_diagram(e, skill, hardware=True, lcm=lcm, q0=q0, loopback=loopback)
     td.station.realtime_rate = realtime_rate
     simulator = Simulator(td.diagram)
     td.initialize(simulator)
-    wall = advance_until_skill_ends(simulator, td.controller, e.simulation.duration_s,
-                                    progress=progress)
+
+    class StationFaulted(Exception):
+        pass
+
+    def on_step(root_context):
+        if td.station.fault(root_context) is not None:
+            raise StationFaulted()
+
+    start = time.perf_counter()
+    try:
+        wall = advance_until_skill_ends(simulator, td.controller, e.simulation.duration_s,
+                                        on_step, progress=progress)
+    except StationFaulted:
+        wall = time.perf_counter() - start
     return judge_hardware(td, skill, simulator.get_context(), wall)
