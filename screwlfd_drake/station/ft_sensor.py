@@ -4,7 +4,10 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
+
+# Ticks per block of the counter-based noise (one numpy Generator per block).
+_NOISE_BLOCK = 1024
 
 
 class FtSensor(LeafSystem):
@@ -14,81 +17,131 @@ class FtSensor(LeafSystem):
     name: FtSensor
     input_ports:
     - reaction_forces   (the plant's, one SpatialForce per joint)
-    - body_poses        (the plant's)
+    - X_WE              (abstract RigidTransform, the station's EndEffectorPose)
     - grasped           (1-vector, >0.5 while an object is held)
     output_ports:
     - wrench_E          (6-vector [tx, ty, tz, fx, fy, fz], Drake's SpatialForce order)
     @endsystem
 
     Drake reports a weld's reaction as the force the parent (flange) applies
-    to the child (sensor body) at the child frame, in the child frame. The
-    tool is in equilibrium under that force, gravity and the environment's
-    wrench, so the environment's wrench is minus the reaction minus the
-    weight of everything distal to the weld (compensated like a tared
-    sensor). The reading is sampled every `period` (one-step lag, as a real
-    sensor), then biased, noised and low-passed per FtSensorConfig.
+    to the child (sensor body S) at S, in S. The tool is in equilibrium under
+    that force r, gravity and the environment's wrench w, so (in E, about E)
+
+        w = -(A r + B g_E),   B g = [M c x g; M g],   g_E = R_WE^T g_W,
+
+    A the constant shift S -> E (S and E are welded), M the mass distal to
+    the weld and c its centre of mass in E (its weight is compensated like a
+    tared sensor's): the tool's, constant, plus the held object's while `grasped`,
+    at the pose of the active grasp (`set_held_object`, called by the
+    GraspManager on every grasp change; default: the first grasp pose).
+    Sampled every `period` (one-step lag, as a real sensor), then biased,
+    noised and low-passed per FtSensorConfig. The noise is counter-based, a
+    pure function of (config.seed, tick index), so every context, reset or
+    new, in this process or another, replays the same noise.
     """
 
     def __init__(self, plant, ft_weld, frame_E, tool_bodies, object_bodies, config,
-                 period=1e-3):
+                 period=1e-3, X_EH=RigidTransform()):
         super().__init__()
         self._weld_index = int(ft_weld.index())
-        self._sensor_body = int(ft_weld.child_body().index())
-        self._E_body = int(frame_E.body().index())
-        self._X_BE = frame_E.GetFixedPoseInBodyFrame()
-        self._g_W = plant.gravity_field().gravity_vector()
         context = plant.CreateDefaultContext()
-
-        def masses(bodies):
-            return [(int(b.index()), b.get_mass(context), b.CalcCenterOfMassInBodyFrame(context))
-                    for b in bodies]
-        self._tool = masses(tool_bodies) if config.compensate_tool_weight else []
-        self._objects = masses(object_bodies) if config.compensate_grasped_object else []
+        X_ES = plant.CalcRelativeTransform(context, frame_E, ft_weld.frame_on_child())
+        R_ES, p_ES = X_ES.rotation().matrix(), X_ES.translation()
+        self._A = np.block([[R_ES, _skew(p_ES) @ R_ES], [np.zeros((3, 3)), R_ES]])
+        self._g_W = plant.gravity_field().gravity_vector()
+        # (The fingers move symmetrically, so the tool's centre of mass in E
+        # does not depend on the opening.)
+        self._tool = (_load_in_E(plant, context, frame_E, tool_bodies)
+                      if config.compensate_tool_weight else np.zeros(4))
+        self._object_bodies = list(object_bodies) if config.compensate_grasped_object else []
+        self._object_params = [(b.get_mass(context), b.CalcCenterOfMassInBodyFrame(context))
+                               for b in self._object_bodies]
         self._config = config
-        self._rng = np.random.default_rng(config.seed)
+        self._period = period
+        self._bias = np.asarray(config.bias, float)
+        self._noise_std = np.repeat([config.torque_noise_std, config.force_noise_std], 3)
+        self._noisy = bool(np.any(self._noise_std > 0))
+        self._noise_blocks = {}
         fc = config.lowpass_cutoff_hz
         self._alpha = 1.0 if fc <= 0 else 1.0 - np.exp(-2 * np.pi * fc * period)
         self._reactions = self.DeclareAbstractInputPort(
             "reaction_forces", AbstractValue.Make([SpatialForce()]))
-        self._poses = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._X_WE = self.DeclareAbstractInputPort("X_WE", AbstractValue.Make(RigidTransform()))
         self._grasped = self.DeclareVectorInputPort("grasped", 1)
+        self._B_tool = _gravity_map(self._tool)
+        # B of the tool and the held object (row-major 6x3), for while grasped.
+        self._held_param = self.DeclareNumericParameter(
+            _basic_vector(self._grasped_B(X_EH).ravel()))
         state = self.DeclareDiscreteState(6)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareStateOutputPort("wrench_E", state)
 
+    def object_load(self, X_EH):
+        """[m, m c_E] of the held objects at grasp pose X_EH (zero if uncompensated)."""
+        load = np.zeros(4)
+        for m, p_BoBcm in self._object_params:
+            load += m * np.concatenate([[1.0], X_EH @ p_BoBcm])
+        return load
+
+    def _grasped_B(self, X_EH):
+        return _gravity_map(self._tool + self.object_load(X_EH))
+
+    def set_held_object(self, context, X_EH):
+        """The held object is now at X_EH in E (a Simulator monitor may call this)."""
+        context.get_mutable_numeric_parameter(self._held_param).SetFromVector(
+            self._grasped_B(X_EH).ravel())
+
     def raw_wrench_E(self, context):
-        """The noiseless, unfiltered reading now."""
-        poses = self._poses.Eval(context)
-        F = self._reactions.Eval(context)[self._weld_index]
-        X_WS = poses[self._sensor_body]
-        X_WE = poses[self._E_body] @ self._X_BE
-        p_WE = X_WE.translation()
-        R_WS = X_WS.rotation().matrix()
-        f = R_WS @ F.translational()
-        tau = R_WS @ F.rotational() + _cross(X_WS.translation() - p_WE, f)
-        bodies = self._tool + (self._objects if self._grasped.Eval(context)[0] > 0.5 else [])
-        if bodies:
-            # Uniform gravity: the weights act as one force M g at the common
-            # centre of mass.
-            mass = sum(m for _, m, _ in bodies)
-            moment = sum(m * (poses[i] @ p_BoBcm) for i, m, p_BoBcm in bodies)
-            fg = mass * self._g_W
-            f = f + fg
-            tau = tau + _cross(moment / mass - p_WE, fg)
-        R_EW = X_WE.rotation().matrix().T
-        return -np.concatenate([R_EW @ tau, R_EW @ f])
+        """The noiseless, unfiltered reading now: -(A r + B g_E)."""
+        r = self._reactions.Eval(context)[self._weld_index].get_coeffs()
+        g_E = self._X_WE.Eval(context).rotation().matrix().T @ self._g_W
+        if self._grasped.Eval(context)[0] > 0.5:
+            B = context.get_numeric_parameter(self._held_param).value().reshape(6, 3)
+        else:
+            B = self._B_tool
+        return -(self._A @ r + B @ g_E)
+
+    def noise(self, tick):
+        """The noise sample of tick `tick` (a pure function of the seed and tick)."""
+        block, row = divmod(tick, _NOISE_BLOCK)
+        samples = self._noise_blocks.get(block)
+        if samples is None:
+            if len(self._noise_blocks) > 4:
+                self._noise_blocks.clear()
+            samples = self._noise_std * np.random.default_rng(
+                [self._config.seed, block]).standard_normal((_NOISE_BLOCK, 6))
+            self._noise_blocks[block] = samples
+        return samples[row]
 
     def _update(self, context, state):
-        c = self._config
-        w = self.raw_wrench_E(context) + np.asarray(c.bias)
-        if c.torque_noise_std > 0 or c.force_noise_std > 0:
-            w = w + self._rng.normal(size=6) * np.repeat([c.torque_noise_std, c.force_noise_std], 3)
-        old = context.get_discrete_state_vector().value()
-        state.get_mutable_vector().SetFromVector(old + self._alpha * (w - old))
+        w = self.raw_wrench_E(context)
+        w += self._bias
+        if self._noisy:
+            w += self.noise(int(round(context.get_time() / self._period)))
+        if self._alpha < 1.0:
+            old = context.get_discrete_state_vector().value()
+            w = old + self._alpha * (w - old)
+        state.get_mutable_vector().SetFromVector(w)
 
 
-def _cross(a, b):
-    # np.cross costs ~15 us per call in argument handling; this runs at 1 kHz.
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+def _load_in_E(plant, context, frame_E, bodies):
+    load = np.zeros(4)
+    for b in bodies:
+        m = b.get_mass(context)
+        X_EB = plant.CalcRelativeTransform(context, frame_E, b.body_frame())
+        load += m * np.concatenate([[1.0], X_EB @ b.CalcCenterOfMassInBodyFrame(context)])
+    return load
+
+
+def _gravity_map(load):
+    """B with [c x g; M g] = B g for the load [M, M c]."""
+    return np.vstack([_skew(load[1:]), load[0] * np.eye(3)])
+
+
+def _basic_vector(values):
+    from pydrake.systems.framework import BasicVector
+    return BasicVector(np.asarray(values, float))
+
+
+def _skew(a):
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])

@@ -8,7 +8,9 @@ is within reach; on open all are released.
 
 Constraint activity is a plant parameter, which no system may write during a
 simulation; the manager runs as the Simulator's monitor (after each step),
-which may. Call `install(simulator)` once the simulator exists.
+which may. Call `install(simulator)` once the simulator exists. Listeners
+(`add_listener`) hear of every activated grasp with the root context, e.g.
+the F/T sensor, which compensates the held object's weight at its grasp pose.
 """
 
 from dataclasses import dataclass
@@ -33,6 +35,7 @@ class GraspManager:
         self._frame_E = frame_E
         self.candidates: list[GraspCandidate] = []
         self._grasped_port = None
+        self._listeners = []
 
     def add_candidate(self, body, X_EH):
         """Creates the weld constraint for holding `body` at X_EH; before Finalize."""
@@ -44,14 +47,22 @@ class GraspManager:
     def set_command_port(self, grasped_port):
         self._grasped_port = grasped_port
 
+    def add_listener(self, on_grasp):
+        """on_grasp(root_context, candidate) after each activation with a root context."""
+        self._listeners.append(on_grasp)
+
     def active(self, plant_context):
         return [c for c in self.candidates
                 if self._plant.GetConstraintActiveStatus(plant_context, c.constraint_id)]
 
-    def set_grasp(self, plant_context, candidate=None):
-        """Activates exactly `candidate` (None: release all)."""
+    def set_grasp(self, plant_context, candidate=None, root_context=None):
+        """Activates exactly `candidate` (None: release all); tells the
+        listeners if `root_context` is given."""
         for c in self.candidates:
             self._plant.SetConstraintActiveStatus(plant_context, c.constraint_id, c is candidate)
+        if candidate is not None and root_context is not None:
+            for on_grasp in self._listeners:
+                on_grasp(root_context, candidate)
 
     def nearest(self, plant_context):
         best, best_cost = None, np.inf
@@ -74,7 +85,7 @@ class GraspManager:
         if want and not have:
             candidate = self.nearest(plant_context)
             if candidate is not None:
-                self.set_grasp(plant_context, candidate)
+                self.set_grasp(plant_context, candidate, root_context)
         elif not want and have:
             self.set_grasp(plant_context, None)
 

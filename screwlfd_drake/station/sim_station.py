@@ -30,6 +30,7 @@ from screwlfd_drake.station.ft_sensor import FtSensor
 from screwlfd_drake.station.grasp import GraspManager
 from screwlfd_drake.station.hand import HandDriver
 from screwlfd_drake.station.ik import solve_ik
+from screwlfd_drake.station.replay import stage_task
 from screwlfd_drake.station.panda import Q_HOME, add_panda, make_control_plant, make_parser
 from screwlfd_drake.tasks.shapes import contact_properties
 
@@ -62,7 +63,7 @@ class SimStation:
             plant.SetFreeBodyPose(pc, first.body, self.X_WE0 @ first.X_EH)
         # A held body on a joint (e.g. a screw) is placed by the task instead.
         self.task.set_initial_state(plant, pc, self.reverse)
-        self.grasp.set_grasp(pc, self.grasp.nearest(pc) or first)
+        self.grasp.set_grasp(pc, self.grasp.nearest(pc) or first, root_context)
 
     def plant_context(self, root_context):
         return self.plant.GetMyContextFromRoot(root_context)
@@ -118,10 +119,13 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     inner.ExportOutput(ee.get_output_port(), "X_WE_measured")
     tool = [plant.get_body(i) for m in (panda.hand,) for i in plant.GetBodyIndices(m)]
     ft = inner.AddSystem(FtSensor(plant, plant.get_joint(panda.ft_weld.index()), panda.frame_E,
-                                  tool, held, config.ft_sensor, config.time_step))
+                                  tool, held, config.ft_sensor, config.time_step,
+                                  grasp.candidates[0].X_EH))
     inner.Connect(plant.get_reaction_forces_output_port(), ft.GetInputPort("reaction_forces"))
-    inner.Connect(plant.get_body_poses_output_port(), ft.GetInputPort("body_poses"))
+    inner.Connect(ee.get_output_port(), ft.GetInputPort("X_WE"))
     inner.Connect(hand.GetOutputPort("grasped"), ft.GetInputPort("grasped"))
+    grasp.add_listener(lambda root_context, candidate: ft.set_held_object(
+        ft.GetMyMutableContextFromRoot(root_context), candidate.X_EH))
     inner.ExportOutput(ft.get_output_port(), "wrench_E_measured")
     if disturbance_port:
         inner.ExportInput(plant.get_applied_spatial_force_input_port(), "tool.applied_spatial_force")
@@ -130,6 +134,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
         from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
         visualizer = MeshcatVisualizer.AddToBuilder(
             inner, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
+        stage_task(meshcat, plant, scene_graph, X_WO)   # the same view in every replay
     diagram = inner.Build()
     diagram.set_name("sim_station")
 
