@@ -8,41 +8,57 @@ The loop advances in 0.5 s chunks until the controller's end_reason is set
 (done, safe hold, timeout) or the experiment's duration (+1 s guard) passed.
 """
 
-import sys
 import time
 
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 
-from screwlfd_drake.systems.modes import EndReason, SkillMode
+from screwlfd_drake.progress import SimProgress
+from screwlfd_drake.systems.modes import TERMINAL_MODES, EndReason, SkillMode
 from screwlfd_drake.trial.diagram import build_diagram
 from screwlfd_drake.trial.result import ReleaseJudge, judge_hardware, judge_simulated
 from screwlfd_drake.trial.scenario import Experiment
 from screwlfd_drake.trial.skill_source import learn_experiment_skill
-from screwlfd_drake.station.replay import make_meshcat
+from screwlfd_drake.station.replay import live_viewer, make_meshcat
 from screwlfd_drake.station.replay import write_html_replay
+from screwlfd_drake.units import progress_text
 
-# Simulated seconds per AdvanceTo: the granularity of progress lines.
+# Simulated seconds per AdvanceTo: the granularity of the progress bar.
 _CHUNK_S = 0.5
-_REPORT_EVERY_S = 5.0
 
 
-def _status_line(t, mode, index, theta, wall):
-    name = SkillMode(int(mode)).name
-    return (f"  t={t:6.2f} s  {name}[{int(index)}]  theta={theta:.4g}  "
-            f"({t / max(wall, 1e-9):.2f}x real time)")
+def _primitive_kinds(controller):
+    """The kind of each primitive the controller runs ([] for the DMP baselines)."""
+    if not controller.HasSubsystemNamed("primitive_generator"):
+        return []
+    axes = getattr(controller.GetSubsystemByName("primitive_generator"), "_axes", [])
+    return ["screw" if axis.screw else "translation" for axis in axes]
+
+
+def _status_line(mode, index, theta, kinds):
+    """The mode as a user reads it: 'primitive 2 of 2: 45.3 deg', 'spiral search'."""
+    mode = SkillMode(int(mode))
+    if mode == SkillMode.PRIMITIVE and kinds:
+        k = int(index)
+        kind = kinds[k] if k < len(kinds) else ""
+        return f"primitive {k + 1} of {len(kinds)}: {progress_text(kind, abs(theta))}"
+    return mode.name.replace("_", " ").lower()
 
 
 def advance_until_skill_ends(simulator, controller, duration_s, on_step=None, progress=False):
     """Advance until the controller's end_reason is set or duration_s (+1 s) passed.
 
     on_step(root context) runs in the monitor at every step, before the end
-    check. progress: a status line on stderr every 5 simulated seconds.
+    check. progress: a tqdm bar on stderr (simulated time out of duration_s,
+    mode, real-time factor); its last line says how the skill ended.
     Returns the wall time spent, s.
     """
     context = simulator.get_mutable_context()
     controller_context = controller.GetMyContextFromRoot(context)
     end_port = controller.GetOutputPort("end_reason")
+    status_ports = [controller.GetOutputPort(name) for name in
+                    ("mode", "primitive_index", "theta")]
+    kinds = _primitive_kinds(controller)
 
     def monitor(root_context):
         if on_step is not None:
@@ -51,20 +67,28 @@ def advance_until_skill_ends(simulator, controller, duration_s, on_step=None, pr
             return EventStatus.ReachedTermination(controller, "skill ended")
         return EventStatus.Succeeded()
 
+    def status():
+        return _status_line(*(port.Eval(controller_context)[0] for port in status_ports), kinds)
+
     simulator.set_monitor(monitor)
+    bar = SimProgress(duration_s, simulator.get_system().get_name()) if progress else None
     start = time.perf_counter()
     t_end = duration_s + 1.0
-    next_report = _REPORT_EVERY_S
-    while context.get_time() < t_end:
-        status = simulator.AdvanceTo(min(t_end, context.get_time() + _CHUNK_S))
-        if progress and context.get_time() >= next_report:
-            out = [controller.GetOutputPort(name).Eval(controller_context)[0]
-                   for name in ("mode", "primitive_index", "theta")]
-            print(_status_line(context.get_time(), *out, time.perf_counter() - start),
-                  file=sys.stderr, flush=True)
-            next_report += _REPORT_EVERY_S
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            break
+    try:
+        while context.get_time() < t_end:
+            advanced = simulator.AdvanceTo(min(t_end, context.get_time() + _CHUNK_S))
+            if bar is not None:
+                bar.update(context.get_time(), status())
+            if advanced.reason() == advanced.ReturnReason.kReachedTerminationCondition:
+                break
+        if bar is not None:
+            reason = EndReason(int(end_port.Eval(controller_context)[0])).name.lower()
+            mode = SkillMode(int(status_ports[0].Eval(controller_context)[0]))
+            where = "" if mode in TERMINAL_MODES else f"{status()}, "
+            bar.finish(f"{where}ended: {reason}", context.get_time())
+    finally:
+        if bar is not None:
+            bar.close()
     return time.perf_counter() - start
 
 
@@ -72,7 +96,7 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False):
     """Simulates one experiment; returns its TrialResult (html: write a Meshcat replay)."""
     skill = skill if skill is not None else learn_experiment_skill(e)
     meshcat = None
-    if html:
+    if html or live_viewer():
         meshcat = make_meshcat()
     td = build_diagram(e, skill, meshcat=meshcat)
     simulator = Simulator(td.diagram)
