@@ -6,48 +6,30 @@ screwlfd_drake/data/ (TASK_SEED.npz, seeds 0-4) instead.
 
 from pathlib import Path
 
-from screwlfd_drake.errors import UserError
-from screwlfd_drake.tasks import TASK_NAMES, task_info
-from screwlfd_drake.teacher.demonstrate import record_demonstration
-from screwlfd_drake.teacher.screw import demonstrate_screw
 from screwlfd_drake.demonstrations.demonstration import save_demonstration
-from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.demonstrations.editing import truncate
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.paths import DATA_DIR
+from screwlfd_drake.progress import activated
+from screwlfd_drake.station.replay import set_live_viewer
+from screwlfd_drake.tasks import TASK_NAMES
+from screwlfd_drake.teacher.demonstrate import record_demonstration
 from screwlfd_drake.teacher.recorder import save_bundled
 
 BUNDLED_SEEDS = range(5)
-
-
-def _station_teacher(task):
-    def demonstrate(seed, html):
-        demo, report = record_demonstration(task, seed, html=html)
-        return demo, report.success, (
-            f"contact onset at sample {demo.contact_onset} ({report.onset_force_N:.1f} N), "
-            f"peak {report.peak_force_N:.1f} N, simulated at {report.real_time_factor:.2f}x "
-            "real time")
-    return demonstrate
-
-
-def _screw(seed, html):
-    demo, rec = demonstrate_screw(seed, html=html)
-    success = rec.station.task.forward_success(rec.station.plant, rec.plant_context)
-    return demo, success, (f"{len(demo.grasp_intervals())} grasps, peak "
-                           f"{demo.force_norm().max():.1f} N, simulated at "
-                           f"{rec.real_time_factor:.2f}x real time")
-
-
-# task -> demonstrate(seed, html) -> (Demonstration, success, summary line)
-TEACHERS = {name: _station_teacher(name) if task_info(name).teacher_script else _screw
-            for name in TASK_NAMES}
+# The bar's bound until the recorder reports the teacher's own.
+_BOUND_S = 40.0
 
 
 def add_arguments(p):
-    p.add_argument("task", choices=sorted(TEACHERS), help="the task to demonstrate")
+    p.add_argument("task", choices=sorted(TASK_NAMES), help="the task to demonstrate")
     p.add_argument("--unfinished", type=float, metavar="FRACTION",
                    help="keep only this fraction (0, 1] of the contact phase")
     p.add_argument("--seed", type=int, default=0, help="varies the teacher's motion (default 0)")
     p.add_argument("-o", "--output", help="demonstration file to write (.npz or .csv)")
     p.add_argument("--html", help="also write a Meshcat replay of the demonstration here")
+    p.add_argument("--meshcat", action="store_true",
+                   help="serve a live Meshcat viewer while recording (prints its URL)")
     p.add_argument("--bundled", action="store_true",
                    help="regenerate the bundled demonstrations of TASK (seeds 0-4)")
 
@@ -71,10 +53,12 @@ def run(args):
     for target in [p for _, p in jobs] + ([Path(args.html)] if args.html else []):
         if not target.resolve().parent.is_dir():
             raise UserError(f"cannot write {target}: no directory {target.parent}")
+    set_live_viewer(args.meshcat)
     for seed, path in jobs:
-        demo, success, summary = TEACHERS[args.task](
-            seed, args.html if not args.bundled else None)
-        if not success:
+        with activated(_BOUND_S, f"{args.task} demonstration (seed {seed})"):
+            demo, report = record_demonstration(args.task, seed,
+                                                html=args.html if not args.bundled else None)
+        if not report.success:
             raise UserError(f"the {args.task} demonstration (seed {seed}) did not reach the "
                             f"task's success state; nothing written")
         if args.unfinished is not None:
@@ -83,5 +67,6 @@ def run(args):
             save_bundled(demo, path)
         else:
             save_demonstration(demo, path)
-        print(f"{path}: {demo.num_samples} samples, {demo.t[-1]:.2f} s, {summary}", flush=True)
+        print(f"{path}: {demo.num_samples} samples, {demo.t[-1]:.2f} s, {report.summary()}",
+              flush=True)
     return 0

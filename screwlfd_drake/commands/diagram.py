@@ -2,9 +2,12 @@
 
 The .dot source is always written beside the image; the SVG (or PNG, by
 the suffix) is rendered by Graphviz's `dot` program when it is installed.
+Without `dot` the command says how to render the .dot and exits 1 (the
+image asked for was not written).
 """
 
 import shutil
+import sys
 import subprocess
 import tempfile
 from pathlib import Path
@@ -47,14 +50,20 @@ def render(dot_text, output: Path):
     return dot_path, output
 
 
+def render_hint(dot_path, output):
+    """One line: how to get the image from the .dot without our help."""
+    return (f"Graphviz's `dot` is not installed, so {output} was not drawn; render "
+            f"{dot_path} with `dot -T{output.suffix[1:]} {dot_path} -o {output}` "
+            "(`apt-get install graphviz`), or paste it into any Graphviz viewer")
+
+
 def run(args):
     e = load_experiment(args.experiment)
     td = build_diagram(e, learn_experiment_skill(e))
     dot_path, image = render(td.diagram.GetGraphvizString(max_depth=args.depth), Path(args.output))
     print(f"wrote {dot_path}")
-    if image:
-        print(f"wrote {image}")
-    else:
-        print("Graphviz's `dot` is not installed (e.g. `apt-get install graphviz`): "
-              "only the .dot source was written")
+    if image is None:
+        print(render_hint(dot_path, Path(args.output)), file=sys.stderr)
+        return 1
+    print(f"wrote {image}")
     return 0

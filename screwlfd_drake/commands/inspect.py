@@ -2,6 +2,7 @@
 
 import numpy as np
 from screwlfd_drake.learning.skill import load_skill
+from screwlfd_drake.units import progress_text
 
 
 def add_arguments(p):
@@ -13,17 +14,19 @@ def _vec(v, scale=1.0, digits=3):
 
 
 def primitive_table(skill):
-    """The primitives as a fixed-width text table (axis unit vector, point mm, pitch mm/rad)."""
-    head = ["#", "kind", "axis s", "point q (mm)", "pitch h (mm/rad)", "theta_end", "duration (s)"]
+    """The primitives as a fixed-width text table, numbered from 1 (axis unit
+    vector, point mm, pitch mm/rad, demonstrated end mm or deg)."""
+    head = ["#", "kind", "axis s", "point q (mm)", "pitch h (mm/rad)", "demonstrated theta_end",
+            "duration (s)"]
     rows = []
     for i, p in enumerate(skill.primitives, start=1):
         if p.kind == "screw":
             rows.append([str(i), "screw", _vec(p.s), _vec(p.q, 1e3, 1), f"{p.h * 1e3:+.2f}",
-                         f"{p.theta_end:.3f} rad ({np.degrees(p.theta_end):.1f} deg)",
+                         f"{progress_text('screw', p.theta_end)} ({p.theta_end:.3f} rad)",
                          f"{p.duration_s:.2f}"])
         else:
             rows.append([str(i), "translation", _vec(p.s), "-", "inf",
-                         f"{p.theta_end * 1e3:.1f} mm", f"{p.duration_s:.2f}"])
+                         progress_text("translation", p.theta_end), f"{p.duration_s:.2f}"])
     widths = [max(len(r[k]) for r in [head] + rows) for k in range(len(head))]
     fmt = "  ".join(f"{{:<{w}}}" for w in widths)
     lines = [fmt.format(*head), fmt.format(*["-" * w for w in widths])]

@@ -10,16 +10,18 @@ trial plots and Meshcat replays, the diagram graph, and report.md.
 import time
 from pathlib import Path
 
-from screwlfd_drake.commands.diagram import render
+from screwlfd_drake.commands.diagram import render, render_hint
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.plots import plot_segmentation
 from screwlfd_drake.learning.skill import save_skill
+from screwlfd_drake.station.replay import set_live_viewer
 from screwlfd_drake.tasks import TASK_NAMES
 from screwlfd_drake.trial.diagram import build_diagram
 from screwlfd_drake.trial.plot import plot_trial
 from screwlfd_drake.trial.run import run_trial
 from screwlfd_drake.trial.scenario import DemonstrationSource, SimulationSettings, make_experiment
 from screwlfd_drake.trial.skill_source import demonstration_path, learn_experiment_skill
+from screwlfd_drake.units import primitive_label, progress_text
 
 TASK = "peg"
 UNFINISHED = 0.6
@@ -34,6 +36,8 @@ def add_arguments(p):
                    help=f"fraction of the contact phase kept (default {UNFINISHED})")
     p.add_argument("--seed", type=int, default=1, help="seed of the fixture's pose error")
     p.add_argument("--no-html", action="store_true", help="skip the Meshcat replays")
+    p.add_argument("--meshcat", action="store_true",
+                   help="serve a live Meshcat viewer of the trials (prints its URL)")
 
 
 def _say(message):
@@ -47,6 +51,7 @@ def run(args):
     if out.exists() and not out.is_dir():
         raise UserError(f"{out} exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
+    set_live_viewer(args.meshcat)
     start = time.perf_counter()
     source = DemonstrationSource(teacher_seed=0, unfinished=args.unfinished)
     experiments = {d: make_experiment(task=args.task, direction=d, demonstration=source,
@@ -61,11 +66,14 @@ def run(args):
     plot_segmentation(trace.demo, trace.segments, out / "segmentation.png",
                       title=f"{args.task}: twist-direction segmentation (unfinished demo)")
     for k, p in enumerate(skill.primitives):
-        _say(f"      primitive {k}: {p.kind}, theta_end {p.theta_end:.4g}")
+        _say(f"      {primitive_label(k)}: {p.kind}, demonstrated end "
+             f"{progress_text(p.kind, abs(p.theta_end))}")
 
     _say("[2/4] exporting the diagram")
     dot_path, image = render(build_diagram(experiments["forward"], skill)
                              .diagram.GetGraphvizString(max_depth=1), out / "diagram_forward.svg")
+    if image is None:
+        _say(f"      {render_hint(dot_path, out / 'diagram_forward.svg')}")
 
     if not args.no_html and not _meshcat_allowed():
         _say("      (DRAKE_ALLOW_NETWORK forbids Meshcat: no replays; allow it with "
@@ -77,7 +85,8 @@ def run(args):
         html = None if args.no_html else str(out / f"replay_{direction}.html")
         r = run_trial(experiments[direction], skill, html=html, progress=True)
         plot_trial(r, out / f"trial_{direction}.png",
-                   title=f"{args.task} {direction}: {r.summary()[:90]}")
+                   title=f"{args.task} {direction}, learned from the "
+                         f"{100 * args.unfinished:.0f}% demonstration, fixture seed {args.seed}")
         _say(f"      {r.summary()}")
         results[direction] = r
 
@@ -100,15 +109,18 @@ def _report(args, demo_path, skill, results, diagram_file, wall):
              f"Demonstration: bundled `{demo_path.name}`, contact phase truncated to "
              f"{100 * args.unfinished:.0f}% (unfinished). Fixture pose error seed {args.seed}.",
              "", "## Learned primitives", "",
-             "| # | kind | theta_end (demonstrated) |", "|---|---|---|"]
+             "Numbered from 1; translation progress in mm, rotation in deg.", "",
+             "| # | kind | demonstrated end |", "|---|---|---|"]
     for k, p in enumerate(skill.primitives):
-        lines.append(f"| {k} | {p.kind} | {p.theta_end:.4g} |")
+        lines.append(f"| {k + 1} | {p.kind} | {progress_text(p.kind, abs(p.theta_end))} |")
     lines += ["", "## Trials", "",
-              "| direction | success | reason | duration s | peak force N | "
+              "| direction | success | reason | duration (s, simulated) | peak force (N) | "
               "progress reached / demonstrated |", "|---|---|---|---|---|---|"]
     for direction, r in results.items():
-        progress = ", ".join(f"{a:.4g} / {b:.4g}" for a, b in
-                             zip(r.theta_reached, r.theta_demonstrated))
+        kinds = r.primitive_kinds or [""] * len(r.theta_reached)
+        progress = ", ".join(
+            f"{k + 1}: {progress_text(kind, a)} / {progress_text(kind, b)}"
+            for k, (kind, a, b) in enumerate(zip(kinds, r.theta_reached, r.theta_demonstrated)))
         lines.append(f"| {direction} | {r.success} | {r.reason} | {r.duration_s:.2f} | "
                      f"{r.peak_force_N:.1f} | {progress} |")
     lines += ["", "Files: `skill.yaml`, `segmentation.png`, `trial_forward.png`, "

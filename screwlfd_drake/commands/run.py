@@ -7,6 +7,7 @@ from pathlib import Path
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.skill import load_skill
 from screwlfd_drake.station.ik import solve_ik
+from screwlfd_drake.station.replay import set_live_viewer
 from screwlfd_drake.station.panda import Q_HOME, make_control_plant
 from screwlfd_drake.trial.plot import plot_trial
 from screwlfd_drake.trial.run import run_hardware_trial, run_trial
@@ -28,6 +29,8 @@ def add_arguments(p):
                    help="with --hardware: a dry run against a stand-in driver on an "
                         "in-process LCM (no robot, no network)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--meshcat", action="store_true",
+                   help="serve a live Meshcat viewer of the simulated trial (prints its URL)")
 
 
 def _output(e, cli_value, yaml_value):
@@ -75,9 +78,10 @@ def run(args):
     if args.hardware:
         result = _run_on_hardware(e, skill, args.loopback)
     else:
+        set_live_viewer(args.meshcat)
         result = run_trial(e, skill, html=str(html) if html else None, progress=True)
     if plot:
-        plot_trial(result, plot, title=f"{e.task} {e.direction}: {result.summary()[:90]}")
+        plot_trial(result, plot, title=f"{e.task} {e.direction} ({Path(args.experiment).name})")
     if log:
         # Through a temporary file so a failure never leaves a half-written log.
         with tempfile.NamedTemporaryFile(dir=log.parent, suffix=".npz", delete=False) as f:
