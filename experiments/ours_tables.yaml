@@ -9,5 +9,5 @@ directions: [forward, reverse]
 demonstrations: [complete, unfinished]
 trials_per_cell: 5
 first_seed: 1
-teacher_seed: 0
+teacher_seeds: [0]       # teacher demonstrations (bundled 0-4; others recorded and cached)
 workers: 2

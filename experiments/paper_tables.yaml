@@ -11,6 +11,6 @@ demonstrations: [complete, unfinished]
 unfinished_fraction: {peg: 0.6, lock: 0.6, battery: 0.8, screw: 0.6}
 trials_per_cell: 5
 first_seed: 1
-teacher_seed: 0
+teacher_seeds: [0]       # teacher demonstrations (bundled 0-4; others recorded and cached)
 duration_s: 0      # each task's experiments/TASK_DIRECTION.yaml (its settings too)
 workers: 0

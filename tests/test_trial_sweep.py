@@ -1,19 +1,24 @@
 import pytest
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.evaluation.trials import TrialSweep, cells, check, report_files, table
+from screwlfd_drake.evaluation.trial_report import report_files, table
+from screwlfd_drake.evaluation.trials import TrialSweep, cells, check
 
 
 def _rows(sweep, succeed):
-    return [{"method": m, "task": t, "direction": d, "demonstration": demo, "seed": s,
-             "success": succeed(m, t, d, demo, s), "reason": "completed"}
-            for m, t, d, demo, s in cells(sweep)]
+    return [{"method": m, "task": t, "direction": d, "demonstration": demo, "teacher_seed": k,
+             "seed": s, "success": succeed(m, t, d, demo, s), "reason": "completed"}
+            for m, t, d, demo, k, s in cells(sweep)]
 
 
 def test_cells_cover_the_whole_sweep():
     sweep = TrialSweep(methods=["ours", "dmp"], tasks=["peg", "lock"], trials_per_cell=3)
     assert len(cells(sweep)) == 2 * 2 * 2 * 2 * 3
     assert len(set(cells(sweep))) == len(cells(sweep))
+    two_teachers = TrialSweep(methods=["ours"], tasks=["peg"], trials_per_cell=3,
+                              teacher_seeds=[0, 7])
+    assert len(cells(two_teachers)) == 2 * 2 * 2 * 3
+    assert {c[4] for c in cells(two_teachers)} == {0, 7}
 
 
 def test_table_counts_successes_per_cell_and_direction():
@@ -26,6 +31,8 @@ def test_table_counts_successes_per_cell_and_direction():
     assert dmp == "| dmp | 2/5 | 0/5 | 2/5 | 0/5 | 2/10 | 2/10 |"
     files = report_files(rows, sweep, "screwlfd evaluate x.yaml -o r")
     assert "## Why trials failed" in files["trials.md"][0]
+    assert "Partial" not in files["trials.md"][0]
+    assert "Partial: 80 of 100 trials done" in report_files(rows, sweep, "c", 100)["trials.md"][0]
     assert files["trials.csv"][0].count("\n") == len(rows) + 1
     assert files["trials.png"][0][:4] == b"\x89PNG"
 
@@ -36,6 +43,9 @@ def test_table_counts_successes_per_cell_and_direction():
     ({"unfinished_fraction": {"peg": 1.5}}, "unfinished_fraction.peg: must be in"),
     ({"unfinished_fraction": {}}, "unfinished_fraction: no fraction for task 'peg'"),
     ({"trials_per_cell": 0}, "trials_per_cell: must be at least 1"),
+    ({"teacher_seeds": []}, "teacher_seeds: must not be empty"),
+    ({"teacher_seeds": [0, -1]}, r"teacher_seeds\[1\]: must be >= 0"),
+    ({"teacher_seeds": [3, 3]}, r"teacher_seeds\[1\]: 3 is listed twice"),
 ])
 def test_bad_sweeps_name_the_field(changes, message):
     sweep = TrialSweep(tasks=["peg"], **changes) if "tasks" not in changes else TrialSweep(**changes)

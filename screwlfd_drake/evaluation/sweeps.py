@@ -8,13 +8,18 @@ registered in `SWEEP_KINDS`:
   files segmentation.md (the paper-style table), segmentation.csv (one row
   per method x demonstration), segmentation.png (boundary F1 at 0.2 s per
   method per task).
-- `trials`: methods x tasks x directions x complete/unfinished x seeds of
-  simulated trials (evaluation/trials.py); files trials.md (the paper's
-  success tables), trials.csv (one row per trial), trials.png.
+- `trials`: methods x tasks x directions x complete/unfinished x teacher
+  seeds x randomization seeds of simulated trials (evaluation/trials.py);
+  files trials.jsonl (every finished trial, appended as it finishes: a rerun
+  resumes), sweep.yaml (the sweep, for --report-only), trials.md (the
+  paper's success tables), trials.csv (one row per trial), trials.png.
 
-A runner returns {file name: (content, binary)}; the command writes them.
+A runner `run(sweep, out_dir, command, options)` returns {file name:
+(content, binary)}; the command writes them. options: backend (a
+backends.py backend), retry_errors.
 """
 
+import dataclasses
 import io
 import sys
 from dataclasses import dataclass, field
@@ -25,8 +30,10 @@ import yaml
 
 from screwlfd_drake.baselines.methods import METHODS
 from screwlfd_drake.config_io import load_yaml_config
+from screwlfd_drake.demonstrations.atomic_write import atomic_write
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.evaluation import segmentation as ev
+from screwlfd_drake.evaluation import trial_report, trial_rows
 from screwlfd_drake.evaluation import trials as trial_sweep
 from screwlfd_drake.evaluation.trials import TrialSweep
 from screwlfd_drake.evaluation.trials import check as check_trial_sweep
@@ -69,7 +76,7 @@ def check_segmentation_sweep(sweep, label):
                                 f"{ev.demo_path(task, seed).name}")
 
 
-def run_segmentation_sweep(sweep, out_dir, command):
+def run_segmentation_sweep(sweep, out_dir, command, options=None):
     """Score every method on every demonstration; returns {file name: (bytes, binary)}."""
     total = len(sweep.methods) * len(sweep.tasks) * len(sweep.seeds)
     n_demos = len(sweep.tasks) * len(sweep.seeds)
@@ -90,10 +97,42 @@ def run_segmentation_sweep(sweep, out_dir, command):
             "segmentation.png": (png.getvalue(), True)}
 
 
-# kind -> (schema, check(sweep, label), run(sweep, out_dir, command) -> files)
-def run_trial_sweep(sweep, out_dir, command):
+SWEEP_FILE = "sweep.yaml"
+
+
+def save_trial_sweep(sweep, out_dir, command):
+    """out_dir/sweep.yaml: the sweep (loadable as a sweep file), its command on line 1."""
+    text = f"# {command}\n" + yaml.safe_dump(dataclasses.asdict(sweep), sort_keys=False)
+    atomic_write(Path(out_dir) / SWEEP_FILE, lambda f: f.write(text))
+
+
+def run_trial_sweep(sweep, out_dir, command, options):
     """The paper's success tables (evaluation/trials.py): trials.md, trials.csv, trials.png."""
-    return trial_sweep.report_files(trial_sweep.run(sweep), sweep, command)
+    try:
+        Path(out_dir).mkdir(exist_ok=True)
+    except OSError as e:
+        raise UserError(f"cannot create {out_dir}: {e.strerror}") from None
+    save_trial_sweep(sweep, out_dir, command)
+    rows = trial_sweep.run(sweep, out_dir, options["backend"], options.get("retry_errors", False))
+    return trial_report.report_files(rows, sweep, command, len(trial_sweep.cells(sweep)))
+
+
+def trial_report_only(out_dir):
+    """The report files rebuilt from out_dir's trials.jsonl and sweep.yaml."""
+    out = Path(out_dir)
+    sweep_file = out / SWEEP_FILE
+    if not (out / trial_rows.FILE_NAME).is_file() or not sweep_file.is_file():
+        raise UserError(f"{out}: no {trial_rows.FILE_NAME} and {SWEEP_FILE} of a trial sweep here")
+    kind, sweep = load_sweep(sweep_file)
+    if kind != "trials":
+        raise UserError(f"{sweep_file}: kind: only a trials sweep keeps rows to report from")
+    first = sweep_file.read_text().splitlines()[0]
+    command = first[2:] if first.startswith("# screwlfd ") else f"screwlfd evaluate {sweep_file} -o {out}"
+    rows = trial_sweep.rows_of(sweep, out / trial_rows.FILE_NAME)
+    return trial_report.report_files(rows, sweep, command, len(trial_sweep.cells(sweep)))
+
+
+# kind -> (schema, check(sweep, label), run(sweep, out_dir, command, options) -> files)
 
 
 SWEEP_KINDS = {
@@ -117,6 +156,9 @@ def load_sweep(path):
     kind = tree["kind"]
     if not isinstance(kind, str) or kind not in SWEEP_KINDS:
         raise UserError(f"{label}: kind: unknown sweep kind {kind!r} (known: {known})")
+    if kind == "trials" and "teacher_seed" in tree:
+        raise UserError(f"{label}: teacher_seed: now a list, teacher_seeds: "
+                        f"[{tree['teacher_seed']}]")
     schema, check, _ = SWEEP_KINDS[kind]
     sweep = load_yaml_config(schema, path, text=text)
     check(sweep, label)

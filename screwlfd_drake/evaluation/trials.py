@@ -1,27 +1,40 @@
-"""The paper's success-rate tables: many simulated trials, in parallel.
+"""The paper's success-rate tables: many simulated trials, resumable, on any backend.
 
 A `kind: trials` sweep runs every method x task x direction x demonstration
-(complete, unfinished) x randomization seed as one experiment (experiment.py)
-and counts successes, as the paper's Tables I (complete) and II
-(unfinished): rows methods, columns the four tasks forward and reverse.
-Trials run in worker processes (one per core by default); each returns only
-its summary, so a sweep's memory stays small.
+(complete, unfinished) x teacher seed x randomization seed as one
+experiment (the task's experiments/TASK_DIRECTION.yaml with the cell's
+changes) and counts successes, as the paper's Tables I (complete) and II
+(unfinished).
+
+`run(sweep, out_dir, backend)`:
+1. reads out_dir/trials.jsonl (trial_rows.py) and skips every trial whose
+   key is there (crashed ones too, unless retry_errors);
+2. records the teacher demonstrations the remaining trials need that are
+   neither bundled nor cached (teacher/cache.py), on the backend; a failed
+   one makes its trials error rows;
+3. runs the remaining trials on the backend (backends.py), appending each
+   row as it finishes, with a progress bar (done/total, successes, ETA);
+4. returns the latest row of every cell done, in the sweep's order.
+Each worker returns only its row, so a sweep's memory stays small.
 """
 
-import csv
-import io
-import multiprocessing
+import copy
+import dataclasses
+import socket
 import sys
 import time
 from dataclasses import dataclass, field
-from typing import Dict, List
+from pathlib import Path
+from typing import Dict, List, Optional
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.trial.scenario import DIRECTIONS, METHODS
-from screwlfd_drake.tasks import TASK_NAMES, task_info
-from screwlfd_drake.trial.run import run_trial
-from screwlfd_drake.trial.scenario import DemonstrationSource, load_experiment, validate
+from screwlfd_drake.evaluation import trial_rows
+from screwlfd_drake.evaluation.trial_rows import RowWriter, cell_of, is_error, trial_key
 from screwlfd_drake.paths import EXPERIMENTS_DIR
+from screwlfd_drake.tasks import TASK_NAMES, task_info
+from screwlfd_drake.teacher import cache
+from screwlfd_drake.trial.scenario import (DIRECTIONS, METHODS, DemonstrationSource,
+                                           load_experiment, validate)
 
 DEMONSTRATIONS = ("complete", "unfinished")
 
@@ -41,7 +54,10 @@ class TrialSweep:
         name: task_info(name).unfinished_fraction for name in TASK_NAMES})
     trials_per_cell: int = 5
     first_seed: int = 1
-    teacher_seed: int = 0
+    # Teacher demonstrations to learn from: every cell runs each of them.
+    # Bundled seeds (0-4) are read from data/, others recorded by the
+    # simulated teacher once and cached (teacher/cache.py).
+    teacher_seeds: List[int] = field(default_factory=lambda: [0])
     # Simulated seconds per trial; 0 keeps the duration of the task's own
     # experiment YAML (experiments/TASK_DIRECTION.yaml).
     duration_s: float = 0.0
@@ -68,6 +84,13 @@ def check(sweep: TrialSweep, label):
                 bad("unfinished_fraction", f"no fraction for task {task!r}")
             if not 0.0 < f < 1.0:
                 bad(f"unfinished_fraction.{task}", f"must be in (0, 1), got {f}")
+    if not sweep.teacher_seeds:
+        bad("teacher_seeds", "must not be empty")
+    for i, seed in enumerate(sweep.teacher_seeds):
+        if seed < 0:
+            bad(f"teacher_seeds[{i}]", f"must be >= 0, got {seed}")
+        if seed in sweep.teacher_seeds[:i]:
+            bad(f"teacher_seeds[{i}]", f"{seed} is listed twice")
     if sweep.trials_per_cell < 1:
         bad("trials_per_cell", "must be at least 1")
     if sweep.duration_s < 0:
@@ -77,148 +100,212 @@ def check(sweep: TrialSweep, label):
 
 
 def cells(sweep: TrialSweep):
-    """Every trial of the sweep as (method, task, direction, demonstration, seed)."""
-    return [(m, task, d, demo, seed)
+    """Every trial of the sweep as (method, task, direction, demonstration,
+    teacher seed, randomization seed)."""
+    return [(m, task, d, demo, teacher, seed)
             for m in sweep.methods for demo in sweep.demonstrations for task in sweep.tasks
-            for d in sweep.directions
+            for d in sweep.directions for teacher in sweep.teacher_seeds
             for seed in range(sweep.first_seed, sweep.first_seed + sweep.trials_per_cell)]
+
+
+_BASE = {}
+
+
+def _task_experiment(task, direction):
+    path = EXPERIMENTS_DIR / f"{task}_{direction}.yaml"
+    stamp = path.stat().st_mtime_ns
+    if _BASE.get(path, (None,))[0] != stamp:
+        _BASE[path] = (stamp, load_experiment(path))
+    return _BASE[path][1]
 
 
 def experiment_for(sweep: TrialSweep, cell):
     """The Experiment of one cell: the task's own experiment YAML (its station
     and controller settings) with the sweep's method, seed and demonstration."""
-    method, task, direction, demonstration, seed = cell
+    method, task, direction, demonstration, teacher, seed = cell
     fraction = sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
-    e = load_experiment(EXPERIMENTS_DIR / f"{task}_{direction}.yaml")
+    e = copy.deepcopy(_task_experiment(task, direction))
     e.method, e.randomization_seed = method, seed
-    e.demonstration = DemonstrationSource(teacher_seed=sweep.teacher_seed, unfinished=fraction)
+    e.demonstration = DemonstrationSource(teacher_seed=teacher, unfinished=fraction)
     if sweep.duration_s > 0:
         e.simulation.duration_s = e.controller.supervisor.timeout_s = sweep.duration_s
     return validate(e)
 
 
-def _run_one(job):
-    """One trial in a worker: its summary row (never raises; a crash is a row too)."""
-    sweep, cell = job
-    method, task, direction, demonstration, seed = cell
-    fraction = sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
-    row = {"method": method, "task": task, "direction": direction,
-           "demonstration": demonstration, "seed": seed, "unfinished_fraction": fraction}
+def experiment_dict(e):
+    d = dataclasses.asdict(e)
+    d.pop("base_dir", None)
+    return d
+
+
+@dataclass
+class Job:
+    """One trial as sent to a worker."""
+    sweep: TrialSweep
+    cell: tuple
+    key: str
+    demonstration_id: str
+    # A teacher recording that is not bundled: (version, npz bytes), so a
+    # worker on another machine learns from the same demonstration.
+    recording: Optional[tuple] = None
+
+
+def base_row(job: Job):
+    method, task, direction, demonstration, teacher, seed = job.cell
+    fraction = job.sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
+    row = dict(zip(trial_rows.CELL_FIELDS, job.cell))
+    row.update(unfinished_fraction=fraction, key=job.key,
+               demonstration_id=job.demonstration_id)
+    return row
+
+
+def error_row(job: Job, reason):
+    row = base_row(job)
+    row.update(success=False, reason=f"error: {reason}"[:300],
+               experiment=experiment_dict(experiment_for(job.sweep, job.cell)),
+               host=socket.gethostname(), finished_at=_now())
+    return row
+
+
+def _now():
+    return time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+
+
+def run_one(job: Job):
+    """One trial in a worker: its row (never raises; a crash is a row too)."""
+    from screwlfd_drake.trial.run import run_trial
+
+    row = base_row(job)
     try:
-        r = run_trial(experiment_for(sweep, cell))
+        e = experiment_for(job.sweep, job.cell)
+        row["experiment"] = experiment_dict(e)
+        if job.recording is not None:
+            version, data = job.recording
+            path = cache.materialize(e.task, e.demonstration.teacher_seed, version, data)
+            e.demonstration.file = str(path)
+        r = run_trial(e)
         row.update(success=r.success, reason=r.reason, duration_s=round(r.duration_s, 3),
                    peak_force_N=round(r.peak_force_N, 2), peak_torque_Nm=round(r.peak_torque_Nm, 3),
                    theta_reached=" ".join(f"{x:.4g}" for x in r.theta_reached),
                    theta_demonstrated=" ".join(f"{x:.4g}" for x in r.theta_demonstrated),
                    wall_time_s=round(r.wall_time_s, 1))
     except Exception as e:  # a trial that crashes is a failed trial with its reason
-        row.update(success=False, reason=f"error: {type(e).__name__}: {e}"[:200])
+        row.update(success=False, reason=f"error: {type(e).__name__}: {e}"[:300])
+    row.update(host=socket.gethostname(), finished_at=_now())
     return row
 
 
-def run(sweep: TrialSweep):
-    """All trials of the sweep, in parallel, with a progress line per trial."""
-    jobs = [(sweep, c) for c in cells(sweep)]
-    workers = sweep.workers or multiprocessing.cpu_count()
-    print(f"trials sweep: {len(jobs)} trials on {workers} worker(s)", file=sys.stderr, flush=True)
-    start = time.perf_counter()
-    rows = []
-    context = multiprocessing.get_context("spawn")  # Drake objects do not survive a fork
-    with context.Pool(workers, maxtasksperchild=8) as pool:
-        for row in pool.imap_unordered(_run_one, jobs):
-            rows.append(row)
-            elapsed = time.perf_counter() - start
-            eta = elapsed / len(rows) * (len(jobs) - len(rows))
-            print(f"  [{len(rows)}/{len(jobs)}] {row['method']} {row['task']} {row['direction']} "
-                  f"{row['demonstration']} seed {row['seed']}: "
-                  f"{'success' if row['success'] else 'fail'} ({row['reason']}); "
-                  f"{elapsed / 60:.1f} min, about {eta / 60:.1f} min to go",
-                  file=sys.stderr, flush=True)
-    order = {c: i for i, c in enumerate(cells(sweep))}
-    rows.sort(key=lambda r: order[(r["method"], r["task"], r["direction"], r["demonstration"],
-                                   r["seed"])])
-    return rows
+def record_one(task_seed):
+    """A teacher recording in a worker: its npz bytes (TeacherFailed if its check fails)."""
+    task, seed = task_seed
+    return cache.teacher_demonstration_path(task, seed, quiet=True).read_bytes()
 
 
-def table(rows, sweep: TrialSweep, demonstration):
-    """The paper's table (markdown) of one demonstration kind: successes / trials."""
-    tasks = sweep.tasks
-    head = "| Method | " + " | ".join(
-        f"{d[:3].title()} {task_info(t).label}" for d in sweep.directions for t in tasks) + " | " + \
-        " | ".join(f"{d.title()} total" for d in sweep.directions) + " |"
-    lines = [head, "|" + "---|" * (1 + len(tasks) * len(sweep.directions) + len(sweep.directions))]
-    for method in sweep.methods:
-        cells_ = []
-        totals = []
-        for d in sweep.directions:
-            ok_all = n_all = 0
-            for t in tasks:
-                sel = [r for r in rows if (r["method"], r["task"], r["direction"],
-                                           r["demonstration"]) == (method, t, d, demonstration)]
-                ok = sum(bool(r["success"]) for r in sel)
-                cells_.append(f"{ok}/{len(sel)}")
-                ok_all, n_all = ok_all + ok, n_all + len(sel)
-            totals.append(f"{ok_all}/{n_all}")
-        lines.append(f"| {method} | " + " | ".join(cells_) + " | " + " | ".join(totals) + " |")
-    return "\n".join(lines)
+def plan(sweep: TrialSweep, rows, retry_errors=False):
+    """(jobs of every cell, the ones still to run)."""
+    done = {r["key"] for r in rows if not (retry_errors and is_error(r))}
+    ids = {}
+    jobs = []
+    for cell in cells(sweep):
+        task, teacher = cell[1], cell[4]
+        if (task, teacher) not in ids:
+            ids[(task, teacher)] = cache.demonstration_id(task, teacher)
+        e = experiment_for(sweep, cell)
+        jobs.append(Job(sweep, cell, trial_key(experiment_dict(e), ids[(task, teacher)]),
+                        ids[(task, teacher)]))
+    return jobs, [j for j in jobs if j.key not in done]
 
 
-def report_files(rows, sweep: TrialSweep, command):
-    """{file name: (content, binary)} of the sweep's report."""
-    md = ["# Success rates", "",
-          f"Produced by `{command}`: {len(rows)} simulated trials, "
-          f"{sweep.trials_per_cell} per cell (randomization seeds {sweep.first_seed}.."
-          f"{sweep.first_seed + sweep.trials_per_cell - 1}), teacher demonstration seed "
-          f"{sweep.teacher_seed}.", ""]
-    for demonstration in sweep.demonstrations:
-        title = "complete" if demonstration == "complete" else (
-            "unfinished (contact phase kept: " + ", ".join(
-                f"{t} {sweep.unfinished_fraction[t]:.0%}" for t in sweep.tasks) + ")")
-        md += [f"## Learned from {title} demonstrations", "", table(rows, sweep, demonstration), ""]
-    failures = [r for r in rows if not r["success"]]
-    if failures:
-        md += ["## Why trials failed", "", "| method | task | direction | demo | seed | reason |",
-               "|---|---|---|---|---|---|"]
-        md += [f"| {r['method']} | {r['task']} | {r['direction']} | {r['demonstration']} | "
-               f"{r['seed']} | {r['reason']} |" for r in failures]
-        md.append("")
-    buffer = io.StringIO()
-    fields = ["method", "task", "direction", "demonstration", "seed", "unfinished_fraction",
-              "success", "reason", "duration_s", "peak_force_N", "peak_torque_Nm",
-              "theta_reached", "theta_demonstrated", "wall_time_s"]
-    writer = csv.DictWriter(buffer, fieldnames=fields, extrasaction="ignore")
-    writer.writeheader()
-    writer.writerows(rows)
-    return {"trials.md": ("\n".join(md), False), "trials.csv": (buffer.getvalue(), False),
-            "trials.png": (_plot(rows, sweep), True)}
+def _recordings(todo, backend, writer, say):
+    """Attach each job's teacher recording; jobs whose recording failed become
+    error rows. Returns the jobs left to run."""
+    need = sorted({(j.cell[1], j.cell[4]) for j in todo if not cache.is_bundled(j.cell[1], j.cell[4])})
+    data, failed = {}, {}
+    missing = [ts for ts in need if not cache.cached_path(*ts).is_file()]
+    if missing:
+        say(f"recording {len(missing)} teacher demonstration(s) that are neither bundled nor "
+            f"cached: {', '.join(f'{t} seed {s}' for t, s in missing)}")
+        for index, ok, value in backend.map(record_one, missing):
+            task, seed = missing[index]
+            if ok:
+                cache.materialize(task, seed, cache.teacher_version(), value)
+                say(f"  recorded {task} seed {seed} into {cache.cached_path(task, seed)}")
+            else:
+                failed[(task, seed)] = value
+                say(f"  {task} teacher seed {seed}: {value}")
+    for ts in need:
+        if ts not in failed:
+            data[ts] = (cache.teacher_version(), cache.cached_path(*ts).read_bytes())
+    left = []
+    for j in todo:
+        ts = (j.cell[1], j.cell[4])
+        if ts in failed:
+            writer.append(error_row(j, f"teacher demonstration failed: {failed[ts]}"))
+        else:
+            left.append(dataclasses.replace(j, recording=data.get(ts)))
+    return left
 
 
-def _plot(rows, sweep):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
+def run(sweep: TrialSweep, out_dir, backend, retry_errors=False):
+    """Run what is not yet in out_dir/trials.jsonl (see the module docstring)."""
+    try:
+        return _run(sweep, out_dir, backend, retry_errors)
+    finally:
+        backend.close()
 
-    groups = [(d, t) for d in sweep.directions for t in sweep.tasks]
-    fig, axes = plt.subplots(1, len(sweep.demonstrations), figsize=(6 * len(sweep.demonstrations), 4),
-                             squeeze=False)
-    width = 0.8 / len(sweep.methods)
-    for ax, demonstration in zip(axes[0], sweep.demonstrations):
-        for k, method in enumerate(sweep.methods):
-            rates = []
-            for d, t in groups:
-                sel = [r for r in rows if (r["method"], r["task"], r["direction"],
-                                           r["demonstration"]) == (method, t, d, demonstration)]
-                rates.append(np.mean([bool(r["success"]) for r in sel]) if sel else 0.0)
-            ax.bar(np.arange(len(groups)) + k * width, rates, width, label=method)
-        ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2)
-        ax.set_xticklabels([f"{d[:3]}\n{task_info(t).label}" for d, t in groups], fontsize=8)
-        ax.set_ylim(0, 1.05)
-        ax.set_ylabel("success rate")
-        ax.set_title(f"{demonstration} demonstration")
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    out = io.BytesIO()
-    fig.savefig(out, format="png", dpi=110)
-    plt.close(fig)
-    return out.getvalue()
+
+def _run(sweep, out_dir, backend, retry_errors):
+    from tqdm import tqdm
+
+    path = Path(out_dir) / trial_rows.FILE_NAME
+    rows = trial_rows.read_rows(path)
+    jobs, todo = plan(sweep, rows, retry_errors)
+    total = len(jobs)
+
+    def say(text):
+        tqdm.write(text, file=sys.stderr)
+
+    say(f"trials sweep: {total} trials, {total - len(todo)} already in {path}, "
+        f"{len(todo)} to run on {backend.describe()}")
+    with RowWriter(path) as writer:
+        todo = _recordings(todo, backend, writer, say)
+        by_key = {r["key"]: r for r in trial_rows.read_rows(path)}
+        waiting = {j.key for j in todo}
+        successes = sum(bool(by_key[j.key]["success"]) for j in jobs
+                        if j.key not in waiting and j.key in by_key)
+        bar = tqdm(total=total, initial=total - len(todo), unit="trial", file=sys.stderr,
+                   dynamic_ncols=True, smoothing=0.1)
+        bar.set_postfix_str(f"{successes} succeeded")
+        try:
+            for index, ok, row in backend.map(run_one, todo):
+                row = row if ok else error_row(todo[index], value_reason(row))
+                writer.append(row)
+                successes += bool(row["success"])
+                bar.update(1)
+                bar.set_postfix_str(f"{successes} succeeded")
+                say(f"  {row['method']} {row['task']} {row['direction']} {row['demonstration']} "
+                    f"teacher {row['teacher_seed']} seed {row['seed']}: "
+                    f"{'success' if row['success'] else 'fail'} ({row['reason']})")
+        except KeyboardInterrupt:
+            bar.close()
+            done = len(rows_of(sweep, path))
+            print(f"interrupted: {done} of {total} trials are in {path}; run the same command "
+                  "again to finish, or `screwlfd evaluate --report-only "
+                  f"{Path(out_dir)}` for the tables so far", file=sys.stderr)
+            raise
+        bar.close()
+    errors = sum(is_error(r) for r in rows_of(sweep, path))
+    if errors:
+        say(f"{errors} trial(s) crashed (reason 'error: ...'); rerun with --retry-errors to "
+            "run them again")
+    return rows_of(sweep, path)
+
+
+def value_reason(value):
+    return value if isinstance(value, str) else repr(value)
+
+
+def rows_of(sweep: TrialSweep, path):
+    """The latest row of every cell of the sweep that is in trials.jsonl, in cell order."""
+    latest = trial_rows.latest_by_cell(trial_rows.read_rows(path))
+    return [latest[c] for c in cells(sweep) if c in latest]

@@ -1,0 +1,108 @@
+"""A trial sweep's report from its rows: trials.md, trials.csv, trials.png.
+
+The tables are the paper's Tables I (complete) and II (unfinished): rows
+methods, columns the tasks forward and reverse, each cell successes/trials
+over the randomization and teacher seeds. The report is built from whatever
+rows exist (`screwlfd evaluate --report-only DIR` at any point): a cell not
+yet run counts only the trials done, and the heading says how many are.
+"""
+
+import csv
+import io
+
+from screwlfd_drake.tasks import task_info
+
+CSV_FIELDS = ["method", "task", "direction", "demonstration", "teacher_seed", "seed",
+              "unfinished_fraction", "success", "reason", "duration_s", "peak_force_N",
+              "peak_torque_Nm", "theta_reached", "theta_demonstrated", "wall_time_s"]
+
+
+def _select(rows, method, task, direction, demonstration):
+    return [r for r in rows if (r["method"], r["task"], r["direction"], r["demonstration"])
+            == (method, task, direction, demonstration)]
+
+
+def table(rows, sweep, demonstration):
+    """The paper's table (markdown) of one demonstration kind: successes / trials."""
+    tasks = sweep.tasks
+    head = "| Method | " + " | ".join(
+        f"{d[:3].title()} {task_info(t).label}" for d in sweep.directions for t in tasks) + " | " + \
+        " | ".join(f"{d.title()} total" for d in sweep.directions) + " |"
+    lines = [head, "|" + "---|" * (1 + len(tasks) * len(sweep.directions) + len(sweep.directions))]
+    for method in sweep.methods:
+        cells_ = []
+        totals = []
+        for d in sweep.directions:
+            ok_all = n_all = 0
+            for t in tasks:
+                sel = _select(rows, method, t, d, demonstration)
+                ok = sum(bool(r["success"]) for r in sel)
+                cells_.append(f"{ok}/{len(sel)}")
+                ok_all, n_all = ok_all + ok, n_all + len(sel)
+            totals.append(f"{ok_all}/{n_all}")
+        lines.append(f"| {method} | " + " | ".join(cells_) + " | " + " | ".join(totals) + " |")
+    return "\n".join(lines)
+
+
+def report_files(rows, sweep, command, total=None):
+    """{file name: (content, binary)} of the sweep's report; `total`: the
+    sweep's number of trials, when the rows may be fewer."""
+    seeds = ", ".join(str(s) for s in sweep.teacher_seeds)
+    per_cell = sweep.trials_per_cell * len(sweep.teacher_seeds)
+    md = ["# Success rates", "",
+          f"Produced by `{command}`: {len(rows)} simulated trials, {per_cell} per cell "
+          f"(randomization seeds {sweep.first_seed}.."
+          f"{sweep.first_seed + sweep.trials_per_cell - 1} x teacher demonstration seed(s) "
+          f"{seeds}).", ""]
+    if total is not None and len(rows) < total:
+        md += [f"**Partial: {len(rows)} of {total} trials done**; cells count the trials done.",
+               ""]
+    for demonstration in sweep.demonstrations:
+        title = "complete" if demonstration == "complete" else (
+            "unfinished (contact phase kept: " + ", ".join(
+                f"{t} {sweep.unfinished_fraction[t]:.0%}" for t in sweep.tasks) + ")")
+        md += [f"## Learned from {title} demonstrations", "", table(rows, sweep, demonstration), ""]
+    failures = [r for r in rows if not r["success"]]
+    if failures:
+        md += ["## Why trials failed", "",
+               "| method | task | direction | demo | teacher seed | seed | reason |",
+               "|---|---|---|---|---|---|---|"]
+        md += [f"| {r['method']} | {r['task']} | {r['direction']} | {r['demonstration']} | "
+               f"{r.get('teacher_seed', '')} | {r['seed']} | {r['reason']} |" for r in failures]
+        md.append("")
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore")
+    writer.writeheader()
+    writer.writerows(rows)
+    return {"trials.md": ("\n".join(md), False), "trials.csv": (buffer.getvalue(), False),
+            "trials.png": (_plot(rows, sweep), True)}
+
+
+def _plot(rows, sweep):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    groups = [(d, t) for d in sweep.directions for t in sweep.tasks]
+    fig, axes = plt.subplots(1, len(sweep.demonstrations), figsize=(6 * len(sweep.demonstrations), 4),
+                             squeeze=False)
+    width = 0.8 / len(sweep.methods)
+    for ax, demonstration in zip(axes[0], sweep.demonstrations):
+        for k, method in enumerate(sweep.methods):
+            rates = []
+            for d, t in groups:
+                sel = _select(rows, method, t, d, demonstration)
+                rates.append(np.mean([bool(r["success"]) for r in sel]) if sel else 0.0)
+            ax.bar(np.arange(len(groups)) + k * width, rates, width, label=method)
+        ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2)
+        ax.set_xticklabels([f"{d[:3]}\n{task_info(t).label}" for d, t in groups], fontsize=8)
+        ax.set_ylim(0, 1.05)
+        ax.set_ylabel("success rate")
+        ax.set_title(f"{demonstration} demonstration")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    out = io.BytesIO()
+    fig.savefig(out, format="png", dpi=110)
+    plt.close(fig)
+    return out.getvalue()
