@@ -10,13 +10,13 @@ import argparse
 import importlib
 import sys
 
+from screwlfd_drake import __version__
 from screwlfd_drake.errors import UserError
 
 # name -> one-line help; the module is screwlfd_drake.commands.<name>.
 COMMANDS = {
     "quickstart": "the main job on the bundled default demonstration",
     "demo": "record a simulated kinesthetic demonstration of a task",
-    "record": "record a kinesthetic demonstration on the robot (--hardware)",
     "segment": "segment the contact phase of a demonstration",
     "learn": "learn a forward+reverse skill from one demonstration",
     "inspect": "print the primitives of a skill file",
@@ -33,6 +33,7 @@ def _load(name):
 
 def build_parser(argv):
     parser = argparse.ArgumentParser(prog="screwlfd", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"screwlfd {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     wanted = next((a for a in argv if not a.startswith("-")), None)
     for name, help_text in COMMANDS.items():

@@ -21,6 +21,8 @@ from tqdm import tqdm
 
 _FORMAT = ("{desc}: {percentage:3.0f}%|{bar:18}| {n:.1f}/{total:.1f} s simulated "
            "[{elapsed} elapsed, at most {remaining} left{postfix}]")
+_FINAL_FORMAT = ("{desc}: {percentage:3.0f}%|{bar:18}| {n:.1f}/{total:.1f} s simulated "
+                 "[{elapsed}{postfix}]")
 
 
 class SimProgress:
@@ -61,6 +63,7 @@ class SimProgress:
             self._bar.update(min(t, self._bar.total) - self._bar.n)
         self._status = status
         self._bar.postfix = self._postfix()
+        self._bar.bar_format = _FINAL_FORMAT
         self._bar.refresh()
 
     def close(self):

@@ -19,7 +19,7 @@ def test_the_bar_ends_on_the_final_state():
         bar.finish("primitive 1 of 1: 12.0 mm, ended: completed", 4.2)
     line = _last_line(out.getvalue())
     assert line.startswith("peg forward:  42%")
-    assert "4.2/10.0 s simulated" in line
+    assert "4.2/10.0 s simulated [00:00, " in line and "left" not in line
     assert "primitive 1 of 1: 12.0 mm, ended: completed" in line
     assert re.search(r"\d+\.\d\dx real time\]$", line), line
 
