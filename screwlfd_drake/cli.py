@@ -17,6 +17,7 @@ from screwlfd_drake.errors import UserError
 COMMANDS = {
     "quickstart": "the main job on the bundled default demonstration",
     "demo": "record a simulated kinesthetic demonstration of a task",
+    "record": "record a kinesthetic demonstration on the robot (--hardware)",
     "segment": "segment the contact phase of a demonstration",
     "learn": "learn a forward+reverse skill from one demonstration",
     "inspect": "print the primitives of a skill file",

@@ -1,6 +1,7 @@
 """`screwlfd run EXPERIMENT.yaml`: simulate one trial, print its result."""
 
 import json
+import os
 import tempfile
 from pathlib import Path
 
@@ -56,9 +57,27 @@ def _run_on_hardware(e, skill, loopback):
                               realtime_rate=0.0 if loopback else 1.0)
 
 
-def _check_writable(path):
-    if path is not None and not path.parent.exists():
+# What each output may be written as (the plot: any format matplotlib writes).
+_FORMATS = {"html": (".html",), "log": (".npz",),
+            "plot": (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif",
+                     ".tiff", ".webp", ".pgf")}
+
+
+def check_output(path, what):
+    """UserError unless `path` can be written as output `what` (before any simulation)."""
+    if path is None:
+        return
+    suffixes = _FORMATS[what]
+    if path.suffix.lower() not in suffixes:
+        raise UserError(f"--{what} {path}: the {what} is written as "
+                        f"{' or '.join(suffixes[:4])}{' ...' if len(suffixes) > 4 else ''}, "
+                        f"not {path.suffix or 'a file without a suffix'}")
+    if path.is_dir():
+        raise UserError(f"--{what} {path}: is a folder")
+    if not path.parent.is_dir():
         raise UserError(f"cannot write {path}: folder {path.parent} does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise UserError(f"cannot write {path}: folder {path.parent} is not writable")
 
 
 def run(args):
@@ -70,8 +89,8 @@ def run(args):
     html = _output(e, args.html, e.outputs.html)
     plot = _output(e, args.plot, e.outputs.plot)
     log = _output(e, args.log, e.outputs.log)
-    for path in (html, plot, log):
-        _check_writable(path)
+    for what, path in (("html", html), ("plot", plot), ("log", log)):
+        check_output(path, what)
     skill = None
     if args.skill:
         skill = load_skill(args.skill)

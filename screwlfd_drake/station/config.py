@@ -94,6 +94,70 @@ class StationConfig:
 
 
 def load_station_config(path=None, data=None) -> StationConfig:
-    """Reads a StationConfig from a YAML file or string; defaults fill gaps."""
-    return yaml_load_typed(schema=StationConfig, filename=path, data=data,
-                           defaults=StationConfig()) if (path or data) else StationConfig()
+    """Reads a StationConfig from a YAML file or string; defaults fill gaps;
+    UserError on a bad field (config_io, check_station_config)."""
+    if not (path or data):
+        return StationConfig()
+    from screwlfd_drake.config_io import load_yaml_config
+    config = load_yaml_config(StationConfig, path, text=data)
+    return check_station_config(config, str(path) if path else "<yaml>")
+
+
+CONTACT_MODELS = ("point", "hydroelastic_with_fallback", "hydroelastic")
+CONTACT_APPROXIMATIONS = ("sap", "tamsi", "lagged", "similar", "")
+
+
+def check_station_config(c: StationConfig, label="station") -> StationConfig:
+    """Range and choice checks the type schema cannot express; UserError
+    `label: station.field: ...` naming the first bad field. Returns c."""
+    from screwlfd_drake.errors import UserError
+
+    def bad(name, message):
+        raise UserError(f"{label}: station.{name}: {message}")
+
+    def at_least(name, value, low=0.0, strict=False):
+        values = value if isinstance(value, (list, tuple)) else [value]
+        for v in values:
+            if v < low or (strict and v == low):
+                sign = ">" if strict else ">="
+                shown = f"[{', '.join(f'{x:g}' for x in values)}]" if len(values) > 1 else f"{v:g}"
+                bad(name, f"must be {sign} {low:g}, got {shown}")
+
+    if c.contact_model not in CONTACT_MODELS:
+        bad("contact_model", f"must be one of {', '.join(CONTACT_MODELS)}, got {c.contact_model!r}")
+    if c.discrete_contact_approximation not in CONTACT_APPROXIMATIONS:
+        bad("discrete_contact_approximation", f"must be one of "
+            f"{', '.join(CONTACT_APPROXIMATIONS)}, got {c.discrete_contact_approximation!r}")
+    if not 0 < c.time_step <= 0.01:
+        bad("time_step", f"must be in (0, 0.01], got {c.time_step:g}")
+    at_least("point_contact_stiffness", c.point_contact_stiffness, strict=True)
+    for name in ("hunt_crossley_dissipation", "relaxation_time", "friction", "finger_stiffness",
+                 "finger_damping", "joint_stiffness", "joint_damping"):
+        at_least(name, getattr(c, name))
+    if len(c.joint_stiffness) != 7 or len(c.joint_damping) != 7:
+        bad("joint_stiffness" if len(c.joint_stiffness) != 7 else "joint_damping",
+            "expected 7 numbers, one per arm joint")
+    ft = c.ft_sensor
+    for name in ("force_noise_std", "torque_noise_std", "lowpass_cutoff_hz"):
+        at_least(f"ft_sensor.{name}", getattr(ft, name))
+    at_least("ft_sensor.seed", ft.seed)
+    if len(ft.bias) != 6:
+        bad("ft_sensor.bias", f"expected 6 numbers [tx, ty, tz, fx, fy, fz], got {len(ft.bias)}")
+    hw = c.hardware
+    for name in ("publish_period", "gripper_force_limit", "panda_status_max_age_s",
+                 "ft_max_age_s", "hand_status_max_age_s"):
+        at_least(f"hardware.{name}", getattr(hw, name), strict=True)
+    at_least("hardware.wait_for_first_message_s", hw.wait_for_first_message_s)
+    if not 0 <= hw.grasp_width < 0.08:
+        bad("hardware.grasp_width", f"must be in [0, 0.08) m (the hand's stroke), "
+            f"got {hw.grasp_width:g}")
+    if len(hw.ft_bias) != 6:
+        bad("hardware.ft_bias", f"expected 6 numbers [tx, ty, tz, fx, fy, fz], got {len(hw.ft_bias)}")
+    if len(hw.ft_tare_rpy) not in (0, 3):
+        bad("hardware.ft_tare_rpy", f"expected 3 numbers (roll, pitch, yaw) or none, "
+            f"got {len(hw.ft_tare_rpy)}")
+    for name in ("panda_command_channel", "panda_status_channel", "ft_channel",
+                 "hand_command_channel", "hand_status_channel"):
+        if not getattr(hw, name):
+            bad(f"hardware.{name}", "must not be empty")
+    return c

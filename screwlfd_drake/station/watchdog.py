@@ -47,7 +47,7 @@ class StreamWatchdog(LeafSystem):
     - fault              (1-vector, a Stream code; latched)
     - fault_kind         (1-vector, a FaultKind code; latched)
     - fault_age          (1-vector, s: the stream's age when it failed)
-    - stamps             (3-vector, s: each stream's newest message stamp)
+    - stamps             (3-vector, s: the stamps of the messages on the inputs now)
     @endsystem
 
     Rule, every `period_s` tick at station time t: a message whose stamp is
@@ -83,7 +83,7 @@ class StreamWatchdog(LeafSystem):
                 name, 1, lambda context, out, i=i: out.SetAtIndex(
                     0, context.get_discrete_state(self._fault).GetAtIndex(i)),
                 prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareStateOutputPort("stamps", self._stamp)
+        self.DeclareVectorOutputPort("stamps", 3, self._calc_stamps)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _faulted(self, context):
@@ -101,6 +101,14 @@ class StreamWatchdog(LeafSystem):
         else:
             output.SetFromVector(self._hand.Eval(context))
 
+    def _stamps(self, context):
+        return [getattr(port.Eval(context), _STAMP_FIELD[stream]) * 1e-6
+                for port, stream in zip(self._messages, (Stream.PANDA_STATUS, Stream.FT_SENSOR,
+                                                         Stream.HAND_STATUS))]
+
+    def _calc_stamps(self, context, output):
+        output.SetFromVector(self._stamps(context))
+
     def _update(self, context, state):
         if self._faulted(context):
             return
@@ -108,8 +116,8 @@ class StreamWatchdog(LeafSystem):
         stamp = context.get_discrete_state(self._stamp).value().copy()
         arrival = context.get_discrete_state(self._arrival).value().copy()
         fault = None
-        for k, stream in enumerate((Stream.PANDA_STATUS, Stream.FT_SENSOR, Stream.HAND_STATUS)):
-            s = getattr(self._messages[k].Eval(context), _STAMP_FIELD[stream]) * 1e-6
+        for k, (stream, s) in enumerate(zip((Stream.PANDA_STATUS, Stream.FT_SENSOR,
+                                             Stream.HAND_STATUS), self._stamps(context))):
             if s > stamp[k]:
                 stamp[k], arrival[k] = s, t
             elif s < stamp[k] and fault is None:

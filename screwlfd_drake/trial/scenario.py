@@ -32,7 +32,7 @@ from screwlfd_drake.config_io import check_tree, load_typed, read_yaml_tree
 from screwlfd_drake.controller.config import ControllerConfig, controller_config_for_task
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
-from screwlfd_drake.station.config import StationConfig
+from screwlfd_drake.station.config import StationConfig, check_station_config
 from screwlfd_drake.tasks import TASK_NAMES
 
 DIRECTIONS = ("forward", "reverse")
@@ -130,6 +130,7 @@ def validate(e: Experiment, label="experiment"):
         bad("simulation.time_step_s", "must be in (0, 0.01]")
     if not e.simulation.log_period_s >= e.simulation.time_step_s:
         bad("simulation.log_period_s", "must be at least the time step")
+    check_station_config(e.station, label)
     if e.demonstration.file:
         path = resolve(e, e.demonstration.file)
         if not path.is_file():
