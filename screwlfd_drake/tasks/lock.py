@@ -49,6 +49,18 @@ class LockTask(Task):
               "lock_rotation": TaskWrench(1.0, 30.0, 0.1, 0.1, 25.0, 2.0, 0.6)}
     wrench_phases = ("lock_insertion", "lock_rotation")
     grasp_width = BOW[1]
+    # The object's numbers, for a variant (tasks/novel.py): the keyway is the
+    # blade's length deep (plus 0.5 mm), the plug stops at open_angle.
+    blade_length = BLADE[2]
+    open_angle = OPEN_ANGLE
+
+    @property
+    def tip_in_k(self):
+        return BOW[2] / 2 + self.blade_length
+
+    @property
+    def full_depth(self):
+        return self.blade_length
 
     def add_to_plant(self, plant, X_WO, props):
         props = ProximityProperties(props)
@@ -75,18 +87,19 @@ class LockTask(Task):
             0.2, np.zeros(3), UnitInertia.SolidCylinder(0.015, 0.03, [0, 0, 1])))
         joint = plant.AddJoint(RevoluteJoint("lock_plug", housing.body_frame(), plug.body_frame(),
                                              [0, 0, 1], 0.0))
-        joint.set_position_limits([0.0], [OPEN_ANGLE])
+        joint.set_position_limits([0.0], [self.open_angle])
         actuator = plant.AddJointActuator("lock_plug", joint, PLUG_EFFORT)
         actuator.set_controller_gains(PdControllerGains(p=PLUG_KP, d=PLUG_KD))
+        keyway_depth = self.blade_length + (KEYWAY_DEPTH - BLADE[2])
         sx, sy = BLADE[0] + CLEARANCE, BLADE[1] + CLEARANCE
-        w, z = PLUG_WALL, -KEYWAY_DEPTH / 2
+        w, z = PLUG_WALL, -keyway_depth / 2
         for s in (1, -1):
-            add_box(plant, plug, f"plug_x{s:+d}", (w, sy + 2 * w, KEYWAY_DEPTH),
+            add_box(plant, plug, f"plug_x{s:+d}", (w, sy + 2 * w, keyway_depth),
                     (s * (sx + w) / 2, 0, z), props, brass)
-            add_box(plant, plug, f"plug_y{s:+d}", (sx, w, KEYWAY_DEPTH), (0, s * (sy + w) / 2, z),
+            add_box(plant, plug, f"plug_y{s:+d}", (sx, w, keyway_depth), (0, s * (sy + w) / 2, z),
                     props, brass)
         add_box(plant, plug, "plug_floor", (sx + 2 * w, sy + 2 * w, w),
-                (0, 0, -KEYWAY_DEPTH - w / 2), props, brass)
+                (0, 0, -keyway_depth - w / 2), props, brass)
         # The ward: a housing-fixed plate across the keyway just below the
         # plug's face, slotted like the keyway at angle 0. The key's blade is
         # notched where the plate sits when the key is fully in, so the key
@@ -105,8 +118,9 @@ class LockTask(Task):
             KEY_MASS, np.zeros(3), UnitInertia.SolidBox(*BOW)))
         silver = np.array([0.75, 0.75, 0.8, 1.0])
         add_box(plant, self._key, "key_bow", BOW, (0, 0, 0), props, silver)
-        blade_center = (0, 0, BOW[2] / 2 + BLADE[2] / 2)
-        add_box(plant, self._key, "key_blade", BLADE, blade_center, props, silver, collide=False)
+        blade = (BLADE[0], BLADE[1], self.blade_length)
+        blade_center = (0, 0, BOW[2] / 2 + self.blade_length / 2)
+        add_box(plant, self._key, "key_blade", blade, blade_center, props, silver, collide=False)
         # The blade collides as rows of spheres along its edges: box-box point
         # contact between a 2 mm blade and the keyway walls picks wrong normals
         # once a corner is in, sphere-box contact does not. No edge spheres in
@@ -114,7 +128,7 @@ class LockTask(Task):
         r = BLADE[0] / 2
         notch_end = BOW[2] / 2 + WARD_TOP + WARD_THICKNESS + 0.0005
         for side in (1, -1):
-            for k, z in enumerate(np.linspace(notch_end + r, TIP_IN_K - r, 4)):
+            for k, z in enumerate(np.linspace(notch_end + r, self.tip_in_k - r, 4)):
                 X = RigidTransform([0, side * (BLADE[1] / 2 - r), z])
                 plant.RegisterCollisionGeometry(self._key, X, Sphere(r), f"blade_{side:+d}_{k}", props)
         self._lock = lock
@@ -127,8 +141,8 @@ class LockTask(Task):
 
     def add_systems(self, builder, plant):
         latch = builder.AddSystem(LockLatch(plant.GetBodyByName("lock_housing"),
-                                            plant.GetBodyByName("key"), [0, 0, TIP_IN_K],
-                                            FULL_DEPTH - 0.001, PLUG_KP, RETURN_SPRING))
+                                            plant.GetBodyByName("key"), [0, 0, self.tip_in_k],
+                                            self.full_depth - 0.001, PLUG_KP, RETURN_SPRING))
         builder.Connect(plant.get_body_poses_output_port(), latch.GetInputPort("body_poses"))
         builder.Connect(plant.get_state_output_port(self._lock), latch.GetInputPort("plug_state"))
         builder.Connect(latch.get_output_port(), plant.get_desired_state_input_port(self._lock))
@@ -136,12 +150,13 @@ class LockTask(Task):
 
     def X_OE_start(self, reverse=False):
         if reverse:
-            return RigidTransform(RotationMatrix.MakeZRotation(OPEN_ANGLE) @ X_E_down(),
-                                  [0, 0, TIP_IN_K - FULL_DEPTH])
-        return RigidTransform(X_E_down(), [0, 0, self.approach_height + TIP_IN_K])
+            return RigidTransform(RotationMatrix.MakeZRotation(self.open_angle) @ X_E_down(),
+                                  [0, 0, self.tip_in_k - self.full_depth])
+        return RigidTransform(X_E_down(), [0, 0, self.approach_height + self.tip_in_k])
 
     def set_initial_state(self, plant, plant_context, reverse=False):
-        plant.GetJointByName("lock_plug").set_angle(plant_context, OPEN_ANGLE if reverse else 0.0)
+        plant.GetJointByName("lock_plug").set_angle(plant_context,
+                                                    self.open_angle if reverse else 0.0)
 
     def angle(self, plant, plant_context):
         return plant.GetJointByName("lock_plug").get_angle(plant_context)
@@ -150,10 +165,10 @@ class LockTask(Task):
         X_OK = plant.CalcRelativeTransform(plant_context,
                                            plant.GetBodyByName("lock_housing").body_frame(),
                                            plant.GetBodyByName("key").body_frame())
-        return -(X_OK @ np.array([0, 0, TIP_IN_K]))[2]
+        return -(X_OK @ np.array([0, 0, self.tip_in_k]))[2]
 
     def forward_success(self, plant, plant_context):
-        return bool(self.angle(plant, plant_context) >= OPEN_ANGLE - ANGLE_TOLERANCE)
+        return bool(self.angle(plant, plant_context) >= self.open_angle - ANGLE_TOLERANCE)
 
     def reverse_success(self, plant, plant_context):
         return bool(self.angle(plant, plant_context) <= ANGLE_TOLERANCE

@@ -16,8 +16,8 @@ tightening stop; reverse, backed out to the final thread.
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.tasks.screw_fixture import (ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, ThreadCompliance,
-                                           add_screw_fixture)
+from screwlfd_drake.tasks.screw_fixture import (ENGAGED_TURNS, HEAD_RADIUS, PITCH_M, SCREW_SDF,
+                                                ThreadCompliance, add_screw_fixture)
 from screwlfd_drake.tasks.base import Task, TaskWrench, X_E_down
 
 E_ABOVE_S = 0.007            # E on the axis, fingertips 2 mm above the underside
@@ -39,6 +39,9 @@ class ScrewTask(Task):
     grasp_width = 2 * HEAD_RADIUS
     # Trials start grasped on the pre-inserted screw, in the contact phase.
     starts_in_contact = True
+    # The screw and block model and its thread's length, for a variant (tasks/novel.py).
+    model_file = SCREW_SDF
+    engaged_turns = ENGAGED_TURNS
 
     def __init__(self, threads_remaining=DEMO_THREADS, reverse_threads_remaining=0.0,
                  thread_play=True):
@@ -54,8 +57,9 @@ class ScrewTask(Task):
         return super().randomize(rng)
 
     def add_to_plant(self, plant, X_WO, props=None):
-        self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining, ENGAGED_TURNS,
-                                         compliance=ThreadCompliance() if self.thread_play else None)
+        self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining, self.engaged_turns,
+                                         compliance=ThreadCompliance() if self.thread_play else None,
+                                         sdf=self.model_file)
 
     def add_systems(self, builder, plant):
         """The thread's play springs (fixtures/screw.ThreadCompliance), let go past the last thread."""

@@ -14,6 +14,11 @@
 A task whose trials start in contact (the screw, pre-inserted and grasped)
 gets no free-space motion and no alignment check: execution begins directly
 in the contact phase, as the paper runs it.
+
+A novel-object variant (tasks/novel.py) learns from its original task's
+demonstration, and the skill is moved onto the variant's nominal target
+pose: X_W_target_new * X_W_target_demo^-1 applied to its world-frame parts
+(learning/retarget.py).
 """
 
 import dataclasses
@@ -23,7 +28,8 @@ from screwlfd_drake.baselines.twist_primitives import twist_skill
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.demonstrations.editing import truncate
 from screwlfd_drake.learning.skill import learn
-from screwlfd_drake.tasks import make_task
+from screwlfd_drake.learning.retarget import retarget
+from screwlfd_drake.tasks import demonstrated_task, make_task
 from screwlfd_drake.teacher.cache import teacher_demonstration_path
 from screwlfd_drake.trial.scenario import Experiment, resolve
 
@@ -32,8 +38,8 @@ def demonstration_path(e: Experiment):
     """The file, or teacher seed's bundled demonstration, or its cached recording
     (recorded by the simulated teacher on first use: teacher/cache.py)."""
     src = e.demonstration
-    return resolve(e, src.file) if src.file else teacher_demonstration_path(e.task,
-                                                                            src.teacher_seed)
+    return resolve(e, src.file) if src.file else teacher_demonstration_path(
+        demonstrated_task(e.task), src.teacher_seed)
 
 
 def load_experiment_demonstration(e: Experiment):
@@ -56,5 +62,9 @@ def learn_experiment_skill(e: Experiment, demo=None, return_trace=False):
     elif e.method in ("dmp", "dmp_admittance"):
         skill = dataclasses.replace(skill, forward_dmp=learn_whole_dmp(trace, "forward"),
                                     reverse_dmp=learn_whole_dmp(trace, "reverse"))
+    if demonstrated_task(e.task) != e.task:
+        skill = retarget(skill, make_task(demonstrated_task(e.task)).default_object_pose(),
+                         make_task(e.task).default_object_pose(),
+                         note=f"{demonstrated_task(e.task)} target to {e.task} target")
     skill.provenance["method"] = e.method
     return (skill, trace) if return_trace else skill
