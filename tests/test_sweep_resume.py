@@ -91,12 +91,17 @@ def _comparable(path):
                   key=lambda r: r["seed"])
 
 
-def test_ray_backend_gives_the_local_rows_and_resumes(resumed, tmp_path, capsys):
+def test_ray_backend_gives_the_local_rows_and_resumes(resumed, tmp_path, capsys, monkeypatch):
     ray = pytest.importorskip("ray")
+    monkeypatch.setenv("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")  # undone after the test
+    monkeypatch.setattr(ray._private.ray_constants, "ENABLE_RAY_CLUSTER", False)
     sweep = tmp_path / "sweep.yaml"
     sweep.write_text(SWEEP.format(workers=2))
     out = tmp_path / "ray_report"
+    from screwlfd_drake.evaluation.backends import loopback_only
+    loopback_only(ray)
     ray.init(num_cpus=2, _node_ip_address="127.0.0.1", include_dashboard=False)
+    assert [n["NodeManagerAddress"] for n in ray.nodes()] == ["127.0.0.1"]
     try:
         assert main(["evaluate", str(sweep), "-o", str(out), "--backend", "ray"]) == 0
         assert "a Ray cluster of 2 CPU(s)" in capsys.readouterr().err

@@ -16,11 +16,12 @@ Local: `workers` spawned processes (Drake objects do not survive a fork),
 each fed one job at a time over a pipe, so a worker that dies is known by its
 job; a worker ignores Ctrl-C (the sweep stops them) and is replaced after
 `max_jobs_per_worker` jobs to keep memory bounded. Ray: one task per job
-(1 CPU each) on the cluster at `address` (None: a local Ray on 127.0.0.1,
-or the one this process already started).
+(1 CPU each) on the cluster at `address` (None: the Ray this process
+already started, else a new local one on 127.0.0.1 only).
 """
 
 import multiprocessing
+import os
 import signal
 from collections import deque
 from multiprocessing.connection import wait
@@ -133,6 +134,18 @@ class LocalBackend:
         return (w.job, False, f"worker process died (exit code {w.process.exitcode})")
 
 
+def loopback_only(ray):
+    """Keep a Ray started here on 127.0.0.1: on Linux Ray swaps a loopback
+    node address for the machine's own network address, unless its
+    single-machine mode (the one it uses on macOS and Windows) is set, by this
+    environment variable for the processes it starts and by the constant for
+    this one."""
+    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
+    constants = getattr(getattr(ray, "_private", None), "ray_constants", None)
+    if constants is not None and hasattr(constants, "ENABLE_RAY_CLUSTER"):
+        constants.ENABLE_RAY_CLUSTER = False
+
+
 class RayBackend:
     name = "ray"
 
@@ -153,6 +166,7 @@ class RayBackend:
             if self.address:
                 ray.init(address=self.address)
             else:
+                loopback_only(ray)
                 ray.init(_node_ip_address="127.0.0.1", include_dashboard=False)
         except Exception as e:
             where = f"the cluster at {self.address}" if self.address else "a local Ray"
