@@ -9,12 +9,12 @@ from pydrake.math import RigidTransform
 
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.paths import DATA_DIR
-from screwlfd_drake.station.sim_station import make_simulator
 from screwlfd_drake.tasks import make_task
-from screwlfd_drake.teacher.demonstrate import build_teacher_diagram, record_demonstration
-from screwlfd_drake.teacher.hand import TeacherHand
+from screwlfd_drake.teacher import recorder
+from screwlfd_drake.teacher.compliant_hand import CompliantHand
+from screwlfd_drake.teacher.demonstrate import compliant_hand, record_demonstration
 from screwlfd_drake.teacher.motion import Tremor, skewed_progress
-from screwlfd_drake.teacher.script import CONTACT_N, Phase
+from screwlfd_drake.teacher.script import CONTACT_N, Phase, peg_script
 
 
 def test_progress_is_bell_shaped_and_skewable():
@@ -37,7 +37,7 @@ def test_tremor_amplitude():
 def test_guarded_phase_ends_on_contact_force():
     down = lambda A: RigidTransform(A.rotation(), A.translation() - [0, 0, 0.01])
     phases = [Phase("touch", 1.0, down, until_contact_N=CONTACT_N), Phase("hold", 0.5)]
-    hand = TeacherHand(phases, RigidTransform(), RigidTransform(), lambda t: np.zeros(6))
+    hand = CompliantHand(phases, RigidTransform(), RigidTransform(), lambda t: np.zeros(6))
     context = hand.CreateDefaultContext()
     port = hand.GetInputPort("wrench_E")
     port.FixValue(context, np.zeros(6))
@@ -57,18 +57,22 @@ def test_guarded_phase_ends_on_contact_force():
 def test_short_teacher_run_reaches_contact():
     """The peg teacher's first seconds in the station: free space, then contact."""
     task = make_task("peg")
-    diagram, station, teacher, logs = build_teacher_diagram(task, seed=1)
-    simulator = make_simulator(diagram, station)
-    station.diff_ik.SetPositions(station.diff_ik.GetMyMutableContextFromRoot(
-        simulator.get_mutable_context()), station.q0)
+    diagram, station, teacher, integrator = recorder.build(
+        task, compliant_hand(task, peg_script, seed=1), X_WO=task.default_object_pose())
+    simulator = recorder.start(diagram, station, integrator)
+    station.grasp.install(simulator)
+    simulator.Initialize()
     context = simulator.get_mutable_context()
     tc = teacher.GetMyContextFromRoot(context)
-    guarded = next(i for i, p in enumerate(teacher.phases) if p.until_contact_N > 0)
+    sc = station.diagram.GetMyContextFromRoot(context)
+    guarded = teacher.contact_phase
+    phase, force = [], []
     while teacher.GetOutputPort("phase").Eval(tc)[0] <= guarded and context.get_time() < 8.0:
-        simulator.AdvanceTo(context.get_time() + 0.1)
-    phase = logs["phase"].FindLog(context).data()[0]
-    wrench = logs["wrench"].FindLog(context).data().T
-    force = np.linalg.norm(wrench[:, 3:], axis=1)
+        simulator.AdvanceTo(context.get_time() + 1e-3)
+        phase.append(teacher.GetOutputPort("phase").Eval(tc)[0])
+        wrench = station.diagram.GetOutputPort("wrench_E_measured").Eval(sc)
+        force.append(np.linalg.norm(wrench[3:]))
+    phase, force = np.array(phase), np.array(force)
     switch = int(np.argmax(phase > guarded))
     assert switch > 0
     # The switch follows the first reading at or above the threshold by at

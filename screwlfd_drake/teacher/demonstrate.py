@@ -1,143 +1,69 @@
-"""Scripted kinesthetic demonstrations, executed in the simulated station.
+"""Every task's teacher entry point; the CompliantHand teachers (peg, lock, battery).
 
-`record_demonstration(task_name, seed)` plays the task's script (script.py)
-through the TeacherHand (compliant pose commands) -> DiffIK -> the station,
-and records X_WE and the simulated F/T reading at 1 kHz into a
-Demonstration with ground truth: contact_onset is the sample where the
-teacher felt contact (its guarded touch ended), boundaries the samples where
-its contact segments began. The fixture is at its nominal pose; the seed
-varies the person (timing, speed profiles, misses, tremor, forces).
+    record_demonstration(task_name, seed) -> (Demonstration, DemoReport)
+
+calls the task's teacher, named in the task registry (`teacher_script`,
+"module:function" under screwlfd_drake.teacher), with the signature
+`(seed=0, html=None, config=None, validate=True) -> (Demonstration,
+DemoReport)`. The peg, lock and battery teachers play their phase script
+(script.py) through a CompliantHand, the screw's plays its regrasp plan
+through a PoseScriptHand (screw.py); both record with recorder.record. The
+fixture is at its nominal pose; the seed varies the person. With
+`validate` (the default) a recording that breaks a rule of validation.py
+raises DemonstrationRejected instead of being returned.
 """
 
-import time
-from dataclasses import dataclass
+import importlib
 
 import numpy as np
 
-from screwlfd_drake.demonstrations.demonstration import from_poses
 from screwlfd_drake.demonstrations.editing import truncate
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.station.panda import make_control_plant
-from screwlfd_drake.tasks import make_task
-from screwlfd_drake.teacher.hand import TeacherHand
-from screwlfd_drake.teacher.motion import Tremor
-from screwlfd_drake.tasks import task_info
+from screwlfd_drake.tasks import make_task, task_info
 from screwlfd_drake.teacher import script as scripts
-from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
-from screwlfd_drake.station.sim_station import build_sim_station
-from screwlfd_drake.station.sim_station import make_simulator
-from screwlfd_drake.station.replay import make_meshcat
-from screwlfd_drake.station.replay import write_html_replay
+from screwlfd_drake.teacher.compliant_hand import CompliantHand
+from screwlfd_drake.teacher.motion import Tremor
+from screwlfd_drake.teacher.recorder import record
+from screwlfd_drake.teacher.report import DemoReport, finish  # noqa: F401 (DemoReport: API)
 
 
-
-@dataclass
-class DemoReport:
-    success: bool            # the task's forward success check at the end
-    peak_force_N: float
-    onset_force_N: float     # |F| at the ground-truth contact onset
-    duration_s: float
-    wall_time_s: float
-
-    @property
-    def real_time_factor(self):
-        return self.duration_s / self.wall_time_s
-
-
-def teacher_script(task_name):
-    """The task's script: (task, rng) -> the teacher's phases."""
-    return getattr(scripts, task_info(task_name).teacher_script)
-
-
-def build_teacher_diagram(task, seed, config=None, meshcat=None):
-    """(diagram, station, teacher, loggers) for one scripted demonstration."""
-    from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import LogVectorOutput
-
-    rng = np.random.default_rng(seed)
-    builder = DiagramBuilder()
-    X_WO = task.default_object_pose()
-    station = build_sim_station(task, X_WO, config=config, meshcat=meshcat, builder=builder)
-    stage, ik = make_pose_to_joint_stage(station.q0)
-    builder.AddSystem(stage)
-    station.diff_ik = ik
-    teacher = builder.AddSystem(TeacherHand(teacher_script(task.name)(task, rng), X_WO,
-                                            task.X_OE_start(False), Tremor(rng)))
-    s = station.diagram
-    builder.Connect(s.GetOutputPort("wrench_E_measured"), teacher.GetInputPort("wrench_E"))
-    builder.Connect(teacher.GetOutputPort("X_WE_command"), stage.GetInputPort("X_WE_command"))
-    builder.Connect(stage.GetOutputPort("panda.position"), s.GetInputPort("panda.position"))
-    logs = {name: LogVectorOutput(port, builder, publish_period=1e-3) for name, port in (
-        ("wrench", s.GetOutputPort("wrench_E_measured")),
-        ("state", s.GetOutputPort("panda.state_estimated")),
-        ("phase", teacher.GetOutputPort("phase")))}
-    return builder.Build(), station, teacher, logs
+def teacher(task_name):
+    """The task's teacher entry point (see the module docstring)."""
+    entry = task_info(task_name).teacher_script
+    if not entry:
+        raise UserError(f"task {task_name!r} has no teacher of its own")
+    module, function = entry.split(":")
+    return getattr(importlib.import_module(f"screwlfd_drake.teacher.{module}"), function)
 
 
 def record_demonstration(task_name, seed=0, unfinished=None, html=None, config=None,
-                         time_limit=40.0):
-    """Runs the teacher; returns (Demonstration, DemoReport)."""
+                         validate=True):
+    """The task's teacher at `seed`: (Demonstration, DemoReport); `unfinished`
+    keeps that fraction of the contact phase (the report is the whole run's)."""
+    demo, report = teacher(task_name)(seed, html=html, config=config, validate=validate)
+    return (truncate(demo, unfinished) if unfinished is not None else demo), report
+
+
+def compliant_hand(task, script, seed):
+    """make_hand(station) for recorder.record: `script(task, rng)`'s phases,
+    played from the task's start pose with the seed's tremor."""
+    def make(station):
+        rng = np.random.default_rng(seed)
+        return CompliantHand(script(task, rng), station.X_WO, task.X_OE_start(False), Tremor(rng))
+    return make
+
+
+def demonstrate_with_script(task_name, script, seed=0, html=None, config=None, validate=True):
+    """A CompliantHand teacher: the task at its nominal pose, `script`'s phases."""
     task = make_task(task_name)
-    if not task_info(task.name).teacher_script:
-        raise UserError(f"no teacher script for task {task_name!r}")
-    meshcat = None
-    if html:
-        meshcat = make_meshcat()
-    diagram, station, teacher, logs = build_teacher_diagram(task, seed, config, meshcat)
-    simulator = make_simulator(diagram, station)
-    station.diff_ik.SetPositions(station.diff_ik.GetMyMutableContextFromRoot(
-        simulator.get_mutable_context()), station.q0)
-    if station.visualizer is not None:
-        station.visualizer.StartRecording()
-    context = simulator.get_mutable_context()
-    teacher_context = teacher.GetMyContextFromRoot(context)
-    n_phases = len(teacher.phases)
-    start = time.perf_counter()
-    while teacher.GetOutputPort("phase").Eval(teacher_context)[0] < n_phases:
-        if context.get_time() >= time_limit:
-            raise RuntimeError(f"teacher did not finish the {task_name} script in {time_limit} s")
-        simulator.AdvanceTo(context.get_time() + 0.25)
-    wall = time.perf_counter() - start
-    plant_context = station.plant_context(context)
-    success = task.forward_success(station.plant, plant_context)
-    if html:
-        write_html_replay(meshcat, station.visualizer, html)
-    demo = _to_demonstration(teacher, logs, context)
-    report = DemoReport(success, float(demo.force_norm().max()),
-                        float(demo.force_norm()[demo.contact_onset]), float(demo.t[-1]), wall)
-    if unfinished is not None:
-        demo = truncate(demo, unfinished)
-    return demo, report
+    recording = record(task, compliant_hand(task, script, seed), X_WO=task.default_object_pose(),
+                       config=config, html=html)
+    return finish(task, recording, seed, validate)
 
 
-def _to_demonstration(teacher, logs, context):
-    wrench = logs["wrench"].FindLog(context)
-    state = logs["state"].FindLog(context)
-    phase = logs["phase"].FindLog(context).data()[0]
-    t = wrench.sample_times()
-    n = min(len(t), state.data().shape[1], len(phase))
-    t, w, q, phase = t[:n], wrench.data()[:, :n].T, state.data()[:7, :n].T, phase[:n]
-    plant, frame_E = make_control_plant()
-    pc = plant.CreateDefaultContext()
-    R = np.empty((n, 3, 3))
-    p = np.empty((n, 3))
-    for k in range(n):
-        plant.SetPositions(pc, q[k])
-        X = plant.CalcRelativeTransform(pc, plant.world_frame(), frame_E)
-        R[k], p[k] = X.rotation().matrix(), X.translation()
-    phases = teacher.phases
-    guarded = next(i for i, ph in enumerate(phases) if ph.until_contact_N > 0)
-    switch = int(np.argmax(phase > guarded))
-    # The logged phase changes one sample after the reading that ended the
-    # guarded move; the onset is that reading.
-    force = np.linalg.norm(w[:, 3:], axis=1)
-    onset = switch
-    while onset > 0 and force[onset - 1] >= phases[guarded].until_contact_N:
-        onset -= 1
-    starts = [onset] + [int(np.argmax(phase >= i)) for i, ph in enumerate(phases) if ph.segment_start]
-    # Drop the sample at t = 0 duplicated by the logger's initial publish, if any.
-    keep = np.concatenate([[True], np.diff(t) > 0])
-    if not keep.all():
-        raise RuntimeError("logger produced repeated sample times")
-    return from_poses(t, R, p, w[:, 3:], w[:, :3], boundaries=np.array(starts),
-                      contact_onset=onset)
+def demonstrate_peg(seed=0, html=None, config=None, validate=True):
+    return demonstrate_with_script("peg", scripts.peg_script, seed, html, config, validate)
+
+
+def demonstrate_lock(seed=0, html=None, config=None, validate=True):
+    return demonstrate_with_script("lock", scripts.lock_script, seed, html, config, validate)

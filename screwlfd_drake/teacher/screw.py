@@ -15,12 +15,14 @@ grasped rotation segment (the paper evaluates the screw task per grasped
 rotation segment).
 """
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from screwlfd_drake.teacher.recorder import record
+from screwlfd_drake.teacher.pose_script_hand import PoseScriptHand
+from screwlfd_drake.teacher.recorder import record, write_bundled
+from screwlfd_drake.teacher.report import finish
 from screwlfd_drake.tasks.screw import DEMO_THREADS, ScrewTask, X_SE
 from screwlfd_drake.teacher.motion import Tremor, min_jerk
 from screwlfd_drake.teacher.script import CONTACT_N
@@ -46,6 +48,10 @@ class Phase:
     z0: float = 0.0         # E's offset along O's z (m)
     z1: float = 0.0
     closed: bool = True
+
+    @property
+    def name(self):
+        return self.kind
 
 
 def plan(rng, threads=DEMO_THREADS):
@@ -94,7 +100,14 @@ def plan(rng, threads=DEMO_THREADS):
 
 
 class ScrewScript:
-    """t -> (X_WE, closed) from the phases, on the thread's helix."""
+    """t -> (X_WE, closed) from the phases, on the thread's helix.
+
+    Ground truth (recorder.ground_truth): the contact is felt in the first
+    press; each grasped turn starts a segment.
+    """
+
+    contact_threshold_N = CONTACT_N
+    onset_starts_segment = False
 
     def __init__(self, phases, task, X_WO, rng, threads):
         self.phases = phases
@@ -103,6 +116,8 @@ class ScrewScript:
         self._starts = np.array([p.t0 for p in phases])
         self._grasp0 = task.start_grasp_angle(threads)
         self.duration = phases[-1].t1
+        self.contact_phase = next(i for i, p in enumerate(phases) if p.kind == "press")
+        self.segment_phases = [i for i, p in enumerate(phases) if p.kind == "turn"]
 
     def __call__(self, t):
         p = self.phases[max(0, int(np.searchsorted(self._starts, t, side="right")) - 1)]
@@ -142,8 +157,8 @@ def _rotvec(w):
     return AngleAxis(angle, w / angle if angle > 0 else np.array([0.0, 0.0, 1.0]))
 
 
-def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None):
-    """One seeded screw-driving demonstration; returns (Demonstration, Recording).
+def demonstrate_screw(seed=0, html=None, config=None, validate=True, threads=DEMO_THREADS):
+    """One seeded screw-driving demonstration: (Demonstration, DemoReport).
 
     The block is at its nominal pose, as for the station's other teachers;
     the seed varies the person (angles, timing, tremor).
@@ -157,29 +172,11 @@ def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None):
     rng = np.random.default_rng(seed)
     task = ScrewTask(threads_remaining=threads, thread_play=False)
     X_WO = task.default_object_pose()
-    phases = plan(rng, threads)
-    script = ScrewScript(phases, task, X_WO, rng, threads)
-    rec = record(task, script, script.duration, X_WO=X_WO, html=html)
-    t = rec.demo.t
-    press = int(np.searchsorted(t, next(p.t0 for p in phases if p.kind == "press")))
-    felt = np.flatnonzero(rec.demo.force_norm()[press:] >= CONTACT_N)
-    if len(felt) == 0:
-        raise RuntimeError("the screw teacher never pressed hard enough to feel the contact")
-    onset = press + int(felt[0])
-    boundaries = np.array([np.searchsorted(t, p.t0) for p in phases if p.kind == "turn"])
-    demo = replace(rec.demo, contact_onset=onset, boundaries=boundaries)
-    return demo, rec
-
-
-def bundle_run(seed):
-    """(demo, success, summary) for fixtures.demo_recorder.write_bundled."""
-    demo, rec = demonstrate_screw(seed)
-    success = rec.station.task.forward_success(rec.station.plant, rec.plant_context)
-    summary = (f"{len(demo.grasp_intervals())} grasps, peak {demo.force_norm().max():.1f} N, "
-               f"simulated at {rec.real_time_factor:.2f}x real time")
-    return demo, success, summary
+    script = ScrewScript(plan(rng, threads), task, X_WO, rng, threads)
+    recording = record(task, lambda station: PoseScriptHand(script), X_WO=X_WO, config=config,
+                       html=html)
+    return finish(task, recording, seed, validate)
 
 
 if __name__ == "__main__":
-    from screwlfd_drake.teacher.recorder import write_bundled
-    write_bundled("screw", bundle_run)
+    write_bundled("screw", demonstrate_screw)

@@ -5,6 +5,13 @@ A phase moves from its anchor (the desired pose when it began) towards
 `target(anchor)`; a guarded phase moves at constant speed and ends early
 once the teacher feels contact; a press phase keeps an axial force instead
 of a fixed depth, as a person leaning on the tool does.
+
+What a person varies, each script draws per seed: the speed (every phase's
+duration and speed-profile skew, the touch at 8-12 mm/s), the dwell before
+the touch (0.2-0.5 s), the approach offset (a miss of 1.5 mm s.d. per axis,
+corrected, and where on the entrance the touch lands) and the press forces
+(each pressing phase's axial force, at most 7 N). A pose target the part
+blocks costs at most the CompliantHand's push limit (15 N), not its depth.
 """
 
 from dataclasses import dataclass
@@ -71,6 +78,9 @@ def peg_script(task, rng):
     # along one side (the other within the 0.5 mm clearance): the peg's
     # rounded edge lands on the rim's corner with a mostly axial reaction,
     # so the slow touch reads a clear press before the corner guides it.
+    # Beyond about 1.57 mm the corner's normal lies inside the friction cone
+    # (mu 0.3): the peg sticks on the rim until the push, held at the hand's
+    # push limit, tips it in.
     off = rng.choice([-1.0, 1.0]) * rng.uniform(0.0013, 0.0017)
     side = rng.uniform(-0.0003, 0.0003)
     along_x = rng.integers(2) == 0

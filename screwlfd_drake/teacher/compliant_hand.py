@@ -1,4 +1,4 @@
-"""The teacher's hand: plays a script of phases as compliant pose commands."""
+"""CompliantHand: a person guiding the robot through a script of phases, yielding to force."""
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -8,8 +8,11 @@ from pydrake.systems.framework import LeafSystem
 from screwlfd_drake.teacher.motion import skewed_progress
 
 # State layout: phase index, phase start time, anchor p (3) and rotation
-# vector (3), compliance offsets [rx, ry, rz, x, y, z] in E (6), tremor gain.
-_PHASE, _T0, _ANCHOR_P, _ANCHOR_R, _C, _TREMOR = 0, 1, slice(2, 5), slice(5, 8), slice(8, 14), 14
+# vector (3), compliance offsets [rx, ry, rz, x, y, z] in E (6), tremor
+# gain, the hand's give beyond its push limit [x, y, z] in E (3).
+_PHASE, _T0, _ANCHOR_P, _ANCHOR_R, _C, _TREMOR, _GIVE = (
+    0, 1, slice(2, 5), slice(5, 8), slice(8, 14), 14, slice(15, 18))
+_STATE_SIZE = 18
 
 
 def _rotvec(R):
@@ -23,11 +26,11 @@ def _rot(v):
     return RotationMatrix(AngleAxis(angle, v / angle)) if angle > 1e-12 else RotationMatrix()
 
 
-class TeacherHand(LeafSystem):
+class CompliantHand(LeafSystem):
     """A person guiding the robot: bell-shaped moves, tremor, yielding to force.
 
     @system
-    name: TeacherHand
+    name: CompliantHand
     input_ports:
     - wrench_E      (6-vector [tx, ty, tz, fx, fy, fz], environment on tool, E)
     output_ports:
@@ -35,18 +38,34 @@ class TeacherHand(LeafSystem):
     - phase         (1-vector: index of the current phase, len(phases) when done)
     @endsystem
 
-    Compliance: the commanded pose yields to the measured wrench towards
-    `compliance * wrench` (first order, time constant `tau`), except along
-    the approach axis in a press phase, where an integral law keeps the
-    phase's axial force. Tremor is a small force of the person's hand: in
-    free space it moves the tool by its full amplitude, against a contact
-    it is attenuated by 1 / (1 + |F| / 1 N). Phase switches happen in the periodic update; a
-    guarded phase ends on the first sample whose |F| reaches its threshold.
+    Each phase (script.Phase) moves from its anchor (the desired pose when it
+    began) to `target(anchor)`, reacting to what the hand feels; the command
+    is the desired pose offset by
+    - compliance: towards `compliance * wrench` (first order, time constant
+      `tau`), except along the approach axis z_E in a press phase, where an
+      integral law keeps the phase's axial force,
+          dc_z/dt = min(press_gain (press_N + f_z), press_speed),
+      so that the hand comes onto a surface at most at `press_speed`;
+    - give: a person leans on a part with at most `push_limit_N`; beyond it
+      the hand gives way along the force, dg/dt = give_rate (|F| - limit) F/|F|,
+      and re-extends (g decays with `give_tau`) once the force is below it.
+      A pose target the part blocks then costs the push limit, not the
+      target's depth times the hand's stiffness;
+    - tremor: a small force of the person's hand; it moves the tool by its
+      full amplitude in free space, attenuated by 1 / (1 + |F| / 1 N)
+      against a contact.
+    Phase switches happen in the periodic update; a guarded phase ends on
+    the first sample whose |F| reaches its `until_contact_N`.
     """
 
     compliance = np.array([0.05, 0.05, 0.05, 3e-4, 3e-4, 2e-4])   # rad/Nm, m/N
     tau = 0.05
     press_gain = 0.002           # m/(N s)
+    press_speed = 0.003          # m/s
+    push_limit_N = 15.0
+    give_rate = 0.01             # m/(N s)
+    give_tau = 0.2
+    max_give = 0.03              # m
     max_offset = np.array([0.1, 0.1, 0.2, 0.004, 0.004, 0.01])
 
     def __init__(self, phases, X_WO, X_OE0, tremor, period=1e-3):
@@ -56,7 +75,7 @@ class TeacherHand(LeafSystem):
         self._tremor = tremor
         self._period = period
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
-        x0 = np.zeros(15)
+        x0 = np.zeros(_STATE_SIZE)
         x0[_TREMOR] = 0.0   # the tremor fades in: a step at t = 0 would jolt the arm
         x0[_ANCHOR_P] = X_OE0.translation()
         x0[_ANCHOR_R] = _rotvec(X_OE0.rotation())
@@ -69,6 +88,23 @@ class TeacherHand(LeafSystem):
     @property
     def phases(self):
         return self._phases
+
+    # The recorder's ground truth (recorder.ground_truth): the contact is
+    # felt in the guarded phase, whose end (the onset) starts the first segment.
+    @property
+    def contact_phase(self):
+        return next(i for i, ph in enumerate(self._phases) if ph.until_contact_N > 0)
+
+    @property
+    def contact_threshold_N(self):
+        return self._phases[self.contact_phase].until_contact_N
+
+    onset_starts_segment = True
+    end_time = None              # ends when its last phase does
+
+    @property
+    def segment_phases(self):
+        return [i for i, ph in enumerate(self._phases) if ph.segment_start]
 
     def _desired(self, x, t):
         """X_OE the script wants at time t, and the progress in the phase."""
@@ -107,11 +143,20 @@ class TeacherHand(LeafSystem):
         c_new = c + dt / self.tau * (target - c)
         if press > 0:
             # The environment pushes back along -z_E when the tool pushes in.
-            c_new[5] = c[5] + dt * self.press_gain * (press + w[5])
+            c_new[5] = c[5] + dt * min(self.press_gain * (press + w[5]), self.press_speed)
         x[_C] = np.clip(c_new, -self.max_offset, self.max_offset)
+        x[_GIVE] = self._give(x[_GIVE], w[3:], dt)
         gain = 1.0 / (1.0 + np.linalg.norm(w[3:]))
         x[_TREMOR] += dt / self.tau * (gain - x[_TREMOR])
         discrete_state.get_mutable_vector().SetFromVector(x)
+
+    def _give(self, g, F, dt):
+        f = np.linalg.norm(F)
+        if f > self.push_limit_N:
+            g = g + dt * self.give_rate * (f - self.push_limit_N) * F / f
+            n = np.linalg.norm(g)
+            return g if n <= self.max_give else g * (self.max_give / n)
+        return g * (1.0 - dt / self.give_tau)
 
     def _press_target(self, x, t):
         """The axial force to keep now: ramped from the previous phase's over
@@ -129,6 +174,7 @@ class TeacherHand(LeafSystem):
         t = context.get_time()
         X_OE, _ = self._desired(x, t)
         c = x[_C] + x[_TREMOR] * self._tremor(t)
+        c[3:] += x[_GIVE]
         output.set_value(self._X_WO @ X_OE @ RigidTransform(_rot(c[:3]), c[3:]))
 
     def _phase_out(self, context, output):

@@ -1,0 +1,76 @@
+"""What every teacher demonstration is checked for when it is recorded.
+
+A demonstration is human-like and its ground truth is what the segmentation
+is scored against, so a recording that breaks a rule is an error
+(DemonstrationRejected), never a file:
+- the task's forward success check holds at the end;
+- the wrench stays within the task's limits (tasks' wrench tables: every
+  sample's |F|, |tau|, |tau_z|);
+- the touch: the contact onset falls in the hand's contact phase (a guarded
+  touch that ran out of travel without feeling the part is no touch), with
+  |F| below the threshold before it and at the threshold there;
+- the presses: a phase that keeps an axial force reaches at least half of it;
+- the ground truth: boundaries strictly increasing, one per segment phase
+  (plus the onset if it starts a segment), the first at the onset if it
+  starts one, after it otherwise; samples every 1 ms.
+"""
+
+import numpy as np
+
+from screwlfd_drake.errors import UserError
+
+PRESS_REACHED = 0.5         # fraction of a press phase's force it must reach
+
+
+class DemonstrationRejected(UserError):
+    """A teacher's demonstration broke one of the rules of this module."""
+
+
+def problems(task, recording, success):
+    """The rules `recording` (recorder.Recording) breaks, as short sentences."""
+    demo, phase, hand = recording.demo, recording.phase, recording.hand
+    out = []
+    if not success:
+        out.append("the task's success check failed at the end")
+    wrench = np.hstack([demo.torque_E, demo.force_E])
+    if not task.within_wrench_limits(wrench):
+        limit = max(v["force_limit_N"] for v in task.wrench_limits.values())
+        out.append(f"the wrench left the task's limits (peak |F| {demo.force_norm().max():.1f} N, "
+                   f"limit {limit:.0f} N)")
+    f = demo.force_norm()
+    onset, threshold = demo.contact_onset, hand.contact_threshold_N
+    if phase[onset] != hand.contact_phase:
+        out.append(f"the contact was first felt in phase "
+                   f"{_name(hand, phase[onset])}, not in {_name(hand, hand.contact_phase)}")
+    if onset < 1 or f[:onset].max() >= threshold or f[onset] < threshold:
+        out.append(f"|F| crosses {threshold} N elsewhere than at the onset (sample {onset})")
+    for i, ph in enumerate(hand.phases):
+        press = getattr(ph, "press_N", 0.0)
+        span = phase == i
+        if press > 0 and span.any() and -demo.force_E[span, 2].min() < PRESS_REACHED * press:
+            out.append(f"phase {ph.name} pressed at most {-demo.force_E[span, 2].min():.1f} N "
+                       f"of its {press:.1f} N")
+    b = np.asarray(demo.boundaries)
+    expected = len(hand.segment_phases) + bool(hand.onset_starts_segment)
+    if len(b) != expected or np.any(np.diff(b) <= 0) or b[-1] >= demo.num_samples or \
+            (b[0] != onset if hand.onset_starts_segment else b[0] <= onset):
+        out.append(f"inconsistent ground truth: boundaries {b.tolist()}, onset {onset}, "
+                   f"{expected} segments expected")
+    dt = np.diff(demo.t)
+    # (A script of time ends between two steps: its last interval is shorter.)
+    if not (np.allclose(dt[:-1], 1e-3, atol=1e-6) and 0 < dt[-1] <= 1e-3 + 1e-6):
+        out.append("samples are not 1 ms apart")
+    return out
+
+
+def check(task, recording, success, seed):
+    """Raises DemonstrationRejected naming every rule the recording breaks."""
+    found = problems(task, recording, success)
+    if found:
+        raise DemonstrationRejected(f"the {task.name} teacher demonstration, seed {seed}, is "
+                                    f"rejected: {'; '.join(found)}")
+
+
+def _name(hand, i):
+    i = int(i)
+    return hand.phases[i].name if i < len(hand.phases) else "(after the script)"
