@@ -1,17 +1,20 @@
-"""Wall time inside our Python LeafSystems, per system class, without cProfile.
+"""Time inside our Python LeafSystems, per system class, without cProfile.
 
 `with CallbackTimer() as timer:` replaces, on every LeafSystem subclass of
 screwlfd_drake, each method defined in the class body by a wrapper that
-accumulates its exclusive wall time under the class name (a callback that
+accumulates its exclusive time under the class name (a callback that
 Evals another of our systems' ports is charged only its own part). Systems
 must be BUILT inside the block: Drake keeps the bound method it was given at
 port declaration, so only systems constructed while the wrappers are in
 place are timed. `timer.time(key, fn)` wraps any other callable (e.g. the
 simulator monitor).
 
-What a callback spends in C++ on its own behalf (a plant query it Evals)
-counts as its time; the wrappers' own cost is estimated from the call count
-(`overhead_s`) and reported apart, not subtracted.
+The clock is this thread's CPU time by default: on a shared machine, wall
+time charges a callback for every preemption that hits it, CPU time does not
+(Drake simulates on the calling thread). What a callback spends in C++ on its
+own behalf (a plant query it Evals) counts as its time; the wrappers' own
+cost is estimated from the call count (`overhead_s`) and reported apart, not
+subtracted.
 """
 
 import importlib
@@ -47,7 +50,8 @@ def _our_leaf_systems():
 
 
 class CallbackTimer:
-    def __init__(self):
+    def __init__(self, clock=time.thread_time):
+        self.clock = clock
         self.seconds = defaultdict(float)
         self.calls = defaultdict(int)
         self._stack = []
@@ -56,7 +60,7 @@ class CallbackTimer:
     def time(self, key, fn):
         """fn wrapped so that its exclusive wall time counts under `key`."""
         stack, seconds, calls = self._stack, self.seconds, self.calls
-        clock = time.perf_counter
+        clock = self.clock
 
         def timed(*args, **kwargs):
             start = clock()
@@ -98,10 +102,10 @@ class CallbackTimer:
         """Estimated cost of the wrappers themselves over all calls so far."""
         probe = self.time("_probe", lambda: None)
         n = 20000
-        start = time.perf_counter()
+        start = self.clock()
         for _ in range(n):
             probe()
-        per_call = (time.perf_counter() - start) / n
+        per_call = (self.clock() - start) / n
         self.seconds.pop("_probe")
         self.calls.pop("_probe")
         return per_call * sum(self.calls.values())

@@ -4,8 +4,11 @@ Per task and direction, experiments/TASK_DIRECTION.yaml (bundled demonstration
 0, fixture seed 1) is learned, built and run as `screwlfd run` does
 (trial/diagram.py, trial/run.py), with every Python LeafSystem's callbacks
 timed by class (bench/timing.py). Reported per trial: simulated and wall
-time, real-time factor, the wall time inside our Python (per class, and the
-simulator monitor), and the rest, C++ (`AdvanceTo` minus Python callbacks).
+time and their ratio, the real-time factor; the same ratio on this thread's
+CPU time, which the other users of a shared machine do not inflate; and the
+split of that CPU time between our Python (per class, and the simulator
+monitor) and the rest, C++ (`AdvanceTo` minus Python callbacks; it includes
+the few microseconds Drake takes to dispatch each Python callback).
 
 Beside each task, in the same run: the station alone, its joint command held
 at q0 and no controller (the ceiling a trial can reach), and once, a bare
@@ -14,6 +17,7 @@ arm, the same Panda and hand with no task objects and no Python systems
 """
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,8 +42,33 @@ def _experiment(task, direction, quick):
     return e
 
 
+@dataclass
+class Run:
+    sim_s: float
+    wall_s: float
+    cpu_s: float
+    timer: CallbackTimer
+
+    @property
+    def rtf(self):
+        return self.sim_s / self.wall_s
+
+    @property
+    def cpu_rtf(self):
+        return self.sim_s / self.cpu_s
+
+
+def _timed(advance, timer, sim_s=None):
+    """Run(...) of advance() -> simulated seconds, timed on the wall and the CPU."""
+    timer.reset()
+    wall0, cpu0 = time.perf_counter(), time.thread_time()
+    advanced = advance()
+    cpu, wall = time.thread_time() - cpu0, time.perf_counter() - wall0
+    return Run(advanced if sim_s is None else sim_s, wall, cpu, timer)
+
+
 def run_timed_trial(e, skill):
-    """(TrialResult, simulated s, wall s, timer) of one trial built under a CallbackTimer."""
+    """(TrialResult, Run) of one trial built under a CallbackTimer."""
     from pydrake.systems.analysis import Simulator
     from screwlfd_drake.trial.diagram import build_diagram
     from screwlfd_drake.trial.result import ReleaseJudge, judge_simulated
@@ -55,17 +84,19 @@ def run_timed_trial(e, skill):
         td.station.on_step(root_context)
         judge.on_step(root_context)
 
-    timer.reset()
-    # The 1 s guard past the duration is the loop's (trial/run.py).
-    wall = advance_until_skill_ends(simulator, td.controller, e.simulation.duration_s,
-                                    timer.time("monitor (grasp sync, release judge)", on_step))
-    context = simulator.get_context()
-    result = judge_simulated(td, skill, context, wall, judge.released_clear)
-    return result, context.get_time(), wall, timer
+    def advance():
+        # The 1 s guard past the duration is the loop's (trial/run.py).
+        advance_until_skill_ends(simulator, td.controller, e.simulation.duration_s,
+                                 timer.time("monitor (grasp sync, release judge)", on_step))
+        return simulator.get_context().get_time()
+
+    run = _timed(advance, timer)
+    result = judge_simulated(td, skill, simulator.get_context(), run.wall_s, judge.released_clear)
+    return result, run
 
 
-def station_alone_rtf(e, duration_s):
-    """(real-time factor, timer): the trial's station, joint command held at q0."""
+def station_alone(e, duration_s):
+    """Run of the trial's station alone, its joint command held at q0."""
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
     from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
@@ -80,15 +111,12 @@ def station_alone_rtf(e, duration_s):
     q = builder.AddSystem(ConstantVectorSource(station.q0))
     builder.Connect(q.get_output_port(), station.diagram.GetInputPort("panda.position"))
     simulator = make_simulator(builder.Build(), station)
-    timer.reset()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration_s)
-    return duration_s / (time.perf_counter() - start), timer
+    return _timed(lambda: simulator.AdvanceTo(duration_s), timer, duration_s)
 
 
-def bare_arm_rtf(duration_s, config=None):
-    """Real-time factor of the Panda and hand alone: the station's plant, joint
-    PD and load feed-forward, no task objects, no Python system."""
+def bare_arm(duration_s, config=None):
+    """Run of the Panda and hand alone: the station's plant, joint PD and load
+    feed-forward, no task objects, no Python system."""
     from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
@@ -118,48 +146,56 @@ def bare_arm_rtf(duration_s, config=None):
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), panda.arm, Q_HOME)
     diagram.GetInputPort("panda.position").FixValue(context, Q_HOME)
     simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration_s)
-    return duration_s / (time.perf_counter() - start)
+    return _timed(lambda: simulator.AdvanceTo(duration_s), CallbackTimer(), duration_s)
 
 
-def _rows_for_trial(label, result, sim_s, wall, timer, ceiling_rtf):
-    rtf = sim_s / wall
-    python = timer.total_s
-    rows = [(f"{label}: simulated / wall", f"{sim_s:.1f} s / {wall:.1f} s = {rtf:.2f}x real time "
-                                           f"({result.reason}, success={result.success})"),
-            (f"{label}: vs station alone", f"{rtf / ceiling_rtf:.2f} of the station's "
-                                           f"{ceiling_rtf:.2f}x (target >= 0.7)"),
-            (f"{label}: C++ (AdvanceTo minus Python callbacks)",
-             f"{100 * (wall - python) / wall:.0f} % ({1e6 * (wall - python) / (sim_s * 1e3):.0f} "
-             f"us per 1 ms step)"),
+def _python_rows(label, run):
+    python = run.timer.total_s
+    per_step = 1e6 / (run.sim_s * 1e3)
+    rows = [(f"{label}: C++ (AdvanceTo minus Python callbacks)",
+             f"{100 * (run.cpu_s - python) / run.cpu_s:.0f} % of CPU "
+             f"({per_step * (run.cpu_s - python):.0f} us per 1 ms step)"),
             (f"{label}: our Python, all callbacks",
-             f"{100 * python / wall:.0f} % ({1e6 * python / (sim_s * 1e3):.0f} us per step; "
-             f"timer overhead ~{1e6 * timer.overhead_s() / (sim_s * 1e3):.0f} us per step "
-             f"included)")]
-    for key, seconds in sorted(timer.seconds.items(), key=lambda kv: -kv[1]):
-        if seconds >= _SHOWN_SHARE * wall:
+             f"{100 * python / run.cpu_s:.0f} % of CPU ({per_step * python:.0f} us per step, "
+             f"~{per_step * run.timer.overhead_s():.0f} us of it the timer's)")]
+    for key, seconds in sorted(run.timer.seconds.items(), key=lambda kv: -kv[1]):
+        if seconds >= _SHOWN_SHARE * run.cpu_s:
             rows.append((f"{label}:   {key}",
-                         f"{100 * seconds / wall:.1f} % ({1e6 * seconds / (sim_s * 1e3):.0f} us "
-                         f"per step, {timer.calls[key] / (sim_s * 1e3):.1f} calls per step)"))
+                         f"{100 * seconds / run.cpu_s:.1f} % ({per_step * seconds:.0f} us per step, "
+                         f"{run.timer.calls[key] / (run.sim_s * 1e3):.1f} calls per step)"))
     return rows
+
+
+def _rtf_text(run):
+    return (f"{run.sim_s:.1f} s simulated in {run.wall_s:.1f} s = {run.rtf:.2f}x real time; "
+            f"CPU {run.cpu_s:.1f} s = {run.cpu_rtf:.2f}x")
 
 
 def run(quick=False):
     from screwlfd_drake.trial.skill_source import learn_experiment_skill
 
     station_s = STATION_ALONE_S
-    rows = [("bare arm (Panda + hand, no task objects, no Python systems)",
-             f"{bare_arm_rtf(station_s):.2f}x real time")]
+    arm = bare_arm(station_s)
+    from screwlfd_drake.bench.simulation import diff_ik_rtf
+    ik = diff_ik_rtf(station_s)
+    rows = [("bare arm (Panda + hand, no task objects, no Python systems)", _rtf_text(arm)),
+            ("DiffIK stage alone (C++, part of every trial)",
+             f"{ik:.1f}x real time on the wall ({1e3 / ik:.0f} us per step)")]
     for task in (["peg"] if quick else TASKS):
         for direction in ("forward", "reverse"):
             e = _experiment(task, direction, quick)
             label = f"{task} {direction}"
-            ceiling, station_timer = station_alone_rtf(e, station_s)
-            rows.append((f"{label}: station alone, joint command held ({station_s:.0f} s)",
-                         f"{ceiling:.2f}x real time, our Python "
-                         f"{100 * station_timer.total_s * ceiling / station_s:.0f} %"))
+            station = station_alone(e, station_s)
+            rows += [(f"{label}: station alone, joint command held", _rtf_text(station)),
+                     (f"{label}: station alone vs bare arm",
+                      f"{station.cpu_rtf / arm.cpu_rtf:.2f} on CPU (target >= 0.5)")]
+            rows += _python_rows(f"{label}: station alone", station)
             skill = learn_experiment_skill(e)
-            result, sim_s, wall, timer = run_timed_trial(e, skill)
-            rows += _rows_for_trial(label, result, sim_s, wall, timer, ceiling)
+            result, trial = run_timed_trial(e, skill)
+            rows += [(f"{label}: trial ({result.reason}, success={result.success})",
+                      _rtf_text(trial)),
+                     (f"{label}: trial vs station alone",
+                      f"{trial.cpu_rtf / station.cpu_rtf:.2f} on CPU, {trial.rtf / station.rtf:.2f} "
+                      "on the wall (target >= 0.7)")]
+            rows += _python_rows(label, trial)
     return rows
