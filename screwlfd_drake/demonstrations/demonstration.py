@@ -154,7 +154,7 @@ def validate(demo, source="", row_offset=None, min_samples=MIN_SAMPLES):
     if (dt <= 0).any():
         i = _first_bad_row(dt <= 0) + 1
         _fail(source, f"{where('t', i)}: time is not strictly increasing "
-                      f"({arrays['t'][i - 1]!r} then {arrays['t'][i]!r})")
+                      f"({float(arrays['t'][i - 1])!r} then {float(arrays['t'][i])!r})")
     qn = np.linalg.norm(arrays["quat_WE"], axis=1)
     bad = np.abs(qn - 1) > QUAT_NORM_TOL
     if bad.any():
@@ -243,7 +243,7 @@ def _load_csv(path):
     header = [c.strip() for c in lines[0].split(",")]
     with_gripper = header == CSV_COLUMNS + [CSV_OPTIONAL]
     if header != CSV_COLUMNS and not with_gripper:
-        raise UserError(f"{path}: line 1: wrong header; expected "
+        raise UserError(f"{path}: line 1: wrong header '{','.join(header)[:200]}'; expected "
                         f"'{','.join(CSV_COLUMNS)}[,{CSV_OPTIONAL}]'")
     width = len(header)
     rows = []
