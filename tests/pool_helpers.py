@@ -9,3 +9,10 @@ def double_or_die(x):
     if x == "raise":
         raise ValueError("bad input\nsecond line")
     return 2 * x
+
+
+def note_pid_and_sleep(path):
+    with open(path, "w") as f:
+        f.write(str(os.getpid()))
+    import time
+    time.sleep(60)

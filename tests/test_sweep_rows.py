@@ -108,3 +108,33 @@ def test_ray_backend_without_ray_says_how_to_install_it(tmp_path, capsys, monkey
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "pip install -e '.[cluster]'" in err
     assert not (tmp_path / "r").exists()
+
+
+def test_workers_exit_when_the_sweep_is_killed_outright(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    note = tmp_path / "worker.pid"
+    driver = subprocess.Popen([sys.executable, "-c", (
+        "import sys; sys.path[:0] = sys.argv[1:3]; import pool_helpers; "
+        "from screwlfd_drake.evaluation.backends import LocalBackend; "
+        "list(LocalBackend(1).map(pool_helpers.note_pid_and_sleep, [sys.argv[3]]))"),
+        os.path.dirname(pool_helpers.__file__), os.getcwd(), str(note)])
+    deadline = time.monotonic() + 60
+    while not (note.exists() and note.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    worker = int(note.read_text())
+    driver.send_signal(signal.SIGKILL)
+    driver.wait()
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        try:
+            os.kill(worker, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.1)
+    os.kill(worker, signal.SIGKILL)
+    raise AssertionError("the worker outlived the killed sweep by 10 s")

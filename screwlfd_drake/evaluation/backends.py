@@ -14,15 +14,18 @@ Rules shared by both backends:
 
 Local: `workers` spawned processes (Drake objects do not survive a fork),
 each fed one job at a time over a pipe, so a worker that dies is known by its
-job; a worker ignores Ctrl-C (the sweep stops them) and is replaced after
-`max_jobs_per_worker` jobs to keep memory bounded. Ray: one task per job
-(1 CPU each) on the cluster at `address` (None: the Ray this process
-already started, else a new local one on 127.0.0.1 only).
+job; a worker ignores Ctrl-C (the sweep stops them), exits when the sweep's
+process is gone, and is replaced after `max_jobs_per_worker` jobs to keep
+memory bounded. Ray: one task per job (1 CPU each) on the cluster at
+`address` (None: the Ray this process already started, else a new local
+one on 127.0.0.1 only).
 """
 
 import multiprocessing
 import os
 import signal
+import threading
+import time
 from collections import deque
 from multiprocessing.connection import wait
 
@@ -36,8 +39,17 @@ def _one_line(e):
     return text[0] if text else type(e).__name__
 
 
+def _exit_with_parent(parent):
+    # A sweep killed outright (SIGKILL) leaves its workers behind; one would
+    # finish its trial, minutes of a core, for no one.
+    while os.getppid() == parent:
+        time.sleep(0.5)
+    os._exit(1)
+
+
 def _worker_main(conn, function, max_jobs):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     for _ in range(max_jobs):
         message = conn.recv()
         if message is None:
