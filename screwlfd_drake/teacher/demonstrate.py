@@ -3,14 +3,14 @@
     record_demonstration(task_name, seed) -> (Demonstration, DemoReport)
 
 calls the task's teacher, named in the task registry (`teacher_script`,
-"module:function" under screwlfd_drake.teacher), with the signature
-`(seed=0, html=None, config=None, validate=True) -> (Demonstration,
-DemoReport)`. The peg, lock and battery teachers play their phase script
-(script.py) through a CompliantHand, the screw's plays its regrasp plan
-through a PoseScriptHand (screw.py); both record with recorder.record. The
-fixture is at its nominal pose; the seed varies the person. With
-`validate` (the default) a recording that breaks a rule of validation.py
-raises DemonstrationRejected instead of being returned.
+"module:function" under screwlfd_drake.teacher), as
+`entry(seed, html=, config=, validate=) -> (Demonstration, DemoReport)`.
+The peg, lock and battery teachers play their phase script (script.py)
+through a CompliantHand, the screw's plays its regrasp plan through a
+PoseScriptHand (screw.py); both record with recorder.record. The fixture
+is at its nominal pose; the seed varies the person. With `validate` (the
+default) a recording that breaks a rule of validation.py raises
+DemonstrationRejected instead of being returned.
 """
 
 import importlib
@@ -24,7 +24,7 @@ from screwlfd_drake.teacher import script as scripts
 from screwlfd_drake.teacher.compliant_hand import CompliantHand
 from screwlfd_drake.teacher.motion import Tremor
 from screwlfd_drake.teacher.recorder import record
-from screwlfd_drake.teacher.report import DemoReport, finish  # noqa: F401 (DemoReport: API)
+from screwlfd_drake.teacher.report import finish
 
 
 def teacher(task_name):

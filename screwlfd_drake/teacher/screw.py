@@ -157,7 +157,7 @@ def _rotvec(w):
     return AngleAxis(angle, w / angle if angle > 0 else np.array([0.0, 0.0, 1.0]))
 
 
-def demonstrate_screw(seed=0, html=None, config=None, validate=True, threads=DEMO_THREADS):
+def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None, config=None, validate=True):
     """One seeded screw-driving demonstration: (Demonstration, DemoReport).
 
     The block is at its nominal pose, as for the station's other teachers;
