@@ -55,9 +55,11 @@ def run(args):
             raise UserError(f"cannot write {target}: no directory {target.parent}")
     set_live_viewer(args.meshcat)
     for seed, path in jobs:
-        with activated(_BOUND_S, f"{args.task} demonstration (seed {seed})"):
+        with activated(_BOUND_S, f"{args.task} demonstration (seed {seed})") as bar:
             demo, report = record_demonstration(args.task, seed,
                                                 html=args.html if not args.bundled else None)
+            bar.finish("recorded, task " + ("done" if report.success else "not done"),
+                       report.duration_s)
         if not report.success:
             raise UserError(f"the {args.task} demonstration (seed {seed}) did not reach the "
                             f"task's success state; nothing written")
