@@ -33,7 +33,7 @@ from screwlfd_drake.controller.config import ControllerConfig, controller_config
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
-from screwlfd_drake.tasks import TASK_NAMES
+from screwlfd_drake.tasks import ALL_TASK_NAMES
 
 DIRECTIONS = ("forward", "reverse")
 METHODS = ("ours", "dmp", "dmp_admittance", "dmp_twist_admittance")
@@ -114,8 +114,8 @@ def validate(e: Experiment, label="experiment"):
     def bad(field_name, message):
         raise UserError(f"{label}: {field_name}: {message}")
 
-    if e.task not in TASK_NAMES:
-        bad("task", f"unknown task {e.task!r} (known: {', '.join(TASK_NAMES)})")
+    if e.task not in ALL_TASK_NAMES:
+        bad("task", f"unknown task {e.task!r} (known: {', '.join(ALL_TASK_NAMES)})")
     if e.direction not in DIRECTIONS:
         bad("direction", f"must be one of {', '.join(DIRECTIONS)}, got {e.direction!r}")
     if e.method not in METHODS:
@@ -156,7 +156,7 @@ def load_experiment(path, simulated=True) -> Experiment:
         raise UserError(f"{label}: empty experiment (at least `task:` is needed)")
     check_tree(tree, Experiment, "", label)
     defaults = Experiment(task=tree.get("task", Experiment.task))
-    if defaults.task not in TASK_NAMES:
+    if defaults.task not in ALL_TASK_NAMES:
         validate(defaults, label)
     duration = tree.get("simulation", {}).get("duration_s", SimulationSettings.duration_s)
     defaults.controller = task_controller_config(defaults.task, duration, simulated)

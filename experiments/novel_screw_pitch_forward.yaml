@@ -1,0 +1,14 @@
+# novel_screw_pitch, forward: the skill learned from the ORIGINAL screw task's bundled
+# teacher demonstration (seed 0, complete), moved onto the novel object's
+# nominal target pose (tasks/novel.py): an M6 x 1.0 screw (the demonstrated pitch is 1.25 mm) at (0.55, 0.10) m.
+# The fixture's true pose carries an AprilTag-like error (randomization_seed).
+# Run with: screwlfd run experiments/novel_screw_pitch_forward.yaml
+task: novel_screw_pitch
+direction: forward
+method: ours
+demonstration:
+  file: ../screwlfd_drake/data/screw_0.npz
+  unfinished: 1.0
+randomization_seed: 1
+simulation:
+  duration_s: 200
