@@ -31,7 +31,7 @@ from screwlfd_drake.errors import UserError
 from screwlfd_drake.evaluation import trial_rows
 from screwlfd_drake.evaluation.trial_rows import RowWriter, cell_of, is_error, trial_key
 from screwlfd_drake.paths import EXPERIMENTS_DIR
-from screwlfd_drake.tasks import TASK_NAMES, task_info
+from screwlfd_drake.tasks import TASK_NAMES, demonstrated_task, task_info
 from screwlfd_drake.teacher import cache
 from screwlfd_drake.trial.scenario import (DIRECTIONS, METHODS, DemonstrationSource,
                                            load_experiment, validate)
@@ -181,7 +181,7 @@ def run_one(job: Job):
         row["experiment"] = experiment_dict(e)
         if job.recording is not None:
             version, data = job.recording
-            path = cache.materialize(e.task, e.demonstration.teacher_seed, version, data)
+            path = cache.materialize(*_teacher(job.cell), version, data)
             e.demonstration.file = str(path)
         r = run_trial(e)
         row.update(success=r.success, reason=r.reason, duration_s=round(r.duration_s, 3),
@@ -201,25 +201,29 @@ def record_one(task_seed):
     return cache.teacher_demonstration_path(task, seed, quiet=True).read_bytes()
 
 
+def _teacher(cell):
+    """(task, seed) of the teacher demonstration a cell learns from."""
+    return demonstrated_task(cell[1]), cell[4]
+
+
 def plan(sweep: TrialSweep, rows, retry_errors=False):
     """(jobs of every cell, the ones still to run)."""
     done = {r["key"] for r in rows if not (retry_errors and is_error(r))}
     ids = {}
     jobs = []
     for cell in cells(sweep):
-        task, teacher = cell[1], cell[4]
-        if (task, teacher) not in ids:
-            ids[(task, teacher)] = cache.demonstration_id(task, teacher)
+        teacher = _teacher(cell)
+        if teacher not in ids:
+            ids[teacher] = cache.demonstration_id(*teacher)
         e = experiment_for(sweep, cell)
-        jobs.append(Job(sweep, cell, trial_key(experiment_dict(e), ids[(task, teacher)]),
-                        ids[(task, teacher)]))
+        jobs.append(Job(sweep, cell, trial_key(experiment_dict(e), ids[teacher]), ids[teacher]))
     return jobs, [j for j in jobs if j.key not in done]
 
 
 def _recordings(todo, backend, writer, say):
     """Attach each job's teacher recording; jobs whose recording failed become
     error rows. Returns the jobs left to run."""
-    need = sorted({(j.cell[1], j.cell[4]) for j in todo if not cache.is_bundled(j.cell[1], j.cell[4])})
+    need = sorted({_teacher(j.cell) for j in todo if not cache.is_bundled(*_teacher(j.cell))})
     data, failed = {}, {}
     missing = [ts for ts in need if not cache.cached_path(*ts).is_file()]
     if missing:
@@ -238,7 +242,7 @@ def _recordings(todo, backend, writer, say):
             data[ts] = (cache.teacher_version(), cache.cached_path(*ts).read_bytes())
     left = []
     for j in todo:
-        ts = (j.cell[1], j.cell[4])
+        ts = _teacher(j.cell)
         if ts in failed:
             writer.append(error_row(j, f"teacher demonstration failed: {failed[ts]}"))
         else:

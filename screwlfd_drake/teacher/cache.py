@@ -13,7 +13,8 @@ Cache rules:
   sources (teacher/*.py, tasks/*.py): a change to either records anew, a
   change elsewhere (station, controller) does not;
 - a recording whose forward task check fails is not cached
-  (TeacherFailed, a UserError naming task and seed);
+  (TeacherFailed, a UserError naming task and seed), nor one the teacher's
+  validation rejects;
 - files are written atomically, so two processes recording the same seed
   at once leave one whole file.
 """
@@ -77,15 +78,12 @@ def cached_path(task, seed, version=None):
 
 
 def record(task, seed):
-    """(Demonstration, success) of the simulated teacher at `seed`, nominal fixture."""
-    task_info(task)
-    if task_info(task).teacher_script:
-        from screwlfd_drake.teacher.demonstrate import record_demonstration
-        demo, report = record_demonstration(task, seed)
-        return demo, report.success
-    from screwlfd_drake.teacher.screw import demonstrate_screw
-    demo, rec = demonstrate_screw(seed)
-    return demo, rec.station.task.forward_success(rec.station.plant, rec.plant_context)
+    """(Demonstration, success) of the simulated teacher at `seed`, nominal fixture
+    (DemonstrationRejected, a UserError, if the recording breaks validation.py)."""
+    from screwlfd_drake.teacher.demonstrate import record_demonstration
+
+    demo, report = record_demonstration(task, seed)
+    return demo, report.success
 
 
 def record_to_cache(task, seed, quiet=False):
