@@ -27,12 +27,14 @@ from pydrake.systems.framework import LeafSystem
 
 import screwlfd_drake
 
-_SKIPPED_PACKAGES = ("screwlfd_drake.bench", "screwlfd_drake.commands")
+# Not systems; __main__ would run the command line on import.
+_SKIPPED = ("screwlfd_drake.bench", "screwlfd_drake.commands", "screwlfd_drake.cli",
+            "screwlfd_drake.__main__")
 
 
 def _import_all():
     for info in pkgutil.walk_packages(screwlfd_drake.__path__, "screwlfd_drake."):
-        if not info.name.startswith(_SKIPPED_PACKAGES):
+        if not info.name.startswith(_SKIPPED):
             try:
                 importlib.import_module(info.name)
             except ImportError:

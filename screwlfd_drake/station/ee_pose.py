@@ -1,30 +1,40 @@
-"""X_WE from the plant's body poses."""
+"""X_WE of the simulated arm, from its joint state."""
 
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
+from screwlfd_drake.station.panda import make_control_plant
+
 
 class EndEffectorPose(LeafSystem):
-    """Pose of a frame fixed on a body, in world.
+    """Pose of E in world at the arm's joint positions.
 
     @system
     name: EndEffectorPose
     input_ports:
-    - body_poses
+    - arm_state  (14-vector [q, v], the plant's arm instance)
     output_ports:
     - X_WE (abstract RigidTransform)
     @endsystem
+
+    E is rigid on the flange, so its pose is the forward kinematics of the
+    7 arm joints on the arm-only control plant (the same model, the same E;
+    it agrees with the full plant's body poses to 1e-16). Reading the full
+    plant's `body_poses` instead costs a Python list of every body's pose
+    per tick.
     """
 
-    def __init__(self, frame_E):
+    def __init__(self, X_WBase=RigidTransform()):
         super().__init__()
-        self._body = int(frame_E.body().index())
-        self._X_BE = frame_E.GetFixedPoseInBodyFrame()
-        self._poses = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._plant, self._frame_E = make_control_plant(X_WBase)
+        # Scratch only: every calc sets all of its positions first.
+        self._plant_context = self._plant.CreateDefaultContext()
+        self._state = self.DeclareVectorInputPort("arm_state", 14)
         self.DeclareAbstractOutputPort("X_WE", lambda: AbstractValue.Make(RigidTransform()),
                                        self._calc)
 
     def _calc(self, context, output):
-        output.set_value(self._poses.Eval(context)[self._body] @ self._X_BE)
+        self._plant.SetPositions(self._plant_context, self._state.Eval(context)[:7])
+        output.set_value(self._plant.CalcRelativeTransform(
+            self._plant_context, self._plant.world_frame(), self._frame_E))

@@ -114,8 +114,8 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     grasp.set_command_port(hand.GetOutputPort("grasped"))
     inner.ExportOutput(plant.get_state_output_port(panda.arm), "panda.state_estimated")
 
-    ee = inner.AddSystem(EndEffectorPose(panda.frame_E))
-    inner.Connect(plant.get_body_poses_output_port(), ee.get_input_port())
+    ee = inner.AddSystem(EndEffectorPose())
+    inner.Connect(plant.get_state_output_port(panda.arm), ee.get_input_port())
     inner.ExportOutput(ee.get_output_port(), "X_WE_measured")
     tool = [plant.get_body(i) for m in (panda.hand,) for i in plant.GetBodyIndices(m)]
     ft = inner.AddSystem(FtSensor(plant, plant.get_joint(panda.ft_weld.index()), panda.frame_E,
