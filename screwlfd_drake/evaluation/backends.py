@@ -95,7 +95,9 @@ class _Worker:
 class LocalBackend:
     name = "local"
 
-    def __init__(self, workers=0, max_jobs_per_worker=8):
+    MAX_JOBS = 8
+
+    def __init__(self, workers=0, max_jobs_per_worker=MAX_JOBS):
         self.workers = workers or multiprocessing.cpu_count()
         self.max_jobs = max_jobs_per_worker
 
@@ -199,7 +201,8 @@ class RayBackend:
 
     def map(self, function, payloads):
         ray = self._start()
-        remote = ray.remote(num_cpus=1, max_retries=0)(function)
+        # max_calls: a fresh worker process after as many jobs as a local one.
+        remote = ray.remote(num_cpus=1, max_retries=0, max_calls=LocalBackend.MAX_JOBS)(function)
         pending = {remote.remote(p): i for i, p in enumerate(payloads)}
         try:
             while pending:
