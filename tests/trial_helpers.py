@@ -14,6 +14,7 @@ def experiment(task, direction, unfinished=1.0, seed=1):
 
 def check(result, unfinished):
     """The task's own success check; from an unfinished demonstration also progress past its end."""
+    print(result.summary())  # shown by `pytest -m slow -rA`: the figures behind the verdict
     assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
     if unfinished < 1.0:
         assert result.theta_reached[-1] > result.theta_demonstrated[-1]
