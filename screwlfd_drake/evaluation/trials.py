@@ -278,7 +278,9 @@ def _run(sweep, out_dir, backend, retry_errors):
         successes = sum(bool(by_key[j.key]["success"]) for j in jobs
                         if j.key not in waiting and j.key in by_key)
         bar = tqdm(total=total, initial=total - len(todo), unit="trial", file=sys.stderr,
-                   dynamic_ncols=True, smoothing=0.1)
+                   dynamic_ncols=True, smoothing=0.1,
+                   # into a log file, a bar line a minute rather than ten a second
+                   mininterval=0.1 if sys.stderr.isatty() else 60.0)
         bar.set_postfix_str(f"{successes} succeeded")
         try:
             for index, ok, row in backend.map(run_one, todo):
