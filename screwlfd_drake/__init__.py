@@ -19,7 +19,7 @@ not load Drake):
     build_diagram(e, skill) -> TrialDiagram      station + controller (.diagram)
     run_trial(e, skill=None, html=None, progress=False) -> TrialResult
     plot_trial(result, path)                     the trial figure
-    evaluate(sweep_path, out_dir)                what `screwlfd evaluate` does
+    evaluate(sweep_path, out_dir)                what `screwlfd evaluate` does -> paths
 """
 
 __version__ = "0.1.0"
@@ -39,7 +39,7 @@ _EXPORTS = {
     "build_diagram": "screwlfd_drake.trial.diagram",
     "run_trial": "screwlfd_drake.trial.run",
     "plot_trial": "screwlfd_drake.trial.plot",
-    "evaluate": "screwlfd_drake.api",
+    "evaluate": "screwlfd_drake.evaluation.evaluate",
     "UserError": "screwlfd_drake.errors",
 }
 

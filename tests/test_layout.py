@@ -77,7 +77,8 @@ def test_nothing_in_the_package_imports_the_command_line():
     offenders = {m: sorted(t for t in targets if t.startswith("screwlfd_drake.commands")
                            or t == "screwlfd_drake.cli")
                  for m, targets in graph.items()
-                 if not (m.startswith("screwlfd_drake.commands") or m == "screwlfd_drake.cli")}
+                 if not (m.startswith("screwlfd_drake.commands")
+                         or m in ("screwlfd_drake.cli", "screwlfd_drake.__main__"))}
     assert {m: t for m, t in offenders.items() if t} == {}
 
 

@@ -4,7 +4,7 @@ import io
 import re
 
 from screwlfd_drake.cli import main
-from screwlfd_drake.progress import SimProgress, activated, report
+from screwlfd_drake.display.progress import SimProgress, activated, report
 
 
 def _last_line(text):

@@ -10,7 +10,7 @@ from screwlfd_drake.cli import main
 from screwlfd_drake.commands.inspect import primitive_table
 from screwlfd_drake.learning.skill import load_skill
 from screwlfd_drake.station import replay
-from screwlfd_drake.units import progress_text
+from screwlfd_drake.display.units import progress_text
 
 
 def test_diagram_without_graphviz_writes_the_dot_says_how_and_fails(tmp_path, capsys,

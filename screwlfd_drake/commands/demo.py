@@ -10,7 +10,7 @@ from screwlfd_drake.demonstrations.demonstration import save_demonstration
 from screwlfd_drake.demonstrations.editing import truncate
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.paths import DATA_DIR
-from screwlfd_drake.progress import activated
+from screwlfd_drake.display.progress import activated
 from screwlfd_drake.station.replay import set_live_viewer
 from screwlfd_drake.tasks import TASK_NAMES
 from screwlfd_drake.teacher.demonstrate import record_demonstration

@@ -2,7 +2,7 @@
 
 import numpy as np
 from screwlfd_drake.learning.skill import load_skill
-from screwlfd_drake.units import progress_text
+from screwlfd_drake.display.units import progress_text
 
 
 def add_arguments(p):

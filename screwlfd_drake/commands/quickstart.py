@@ -21,7 +21,7 @@ from screwlfd_drake.trial.plot import plot_trial
 from screwlfd_drake.trial.run import run_trial
 from screwlfd_drake.trial.scenario import DemonstrationSource, SimulationSettings, make_experiment
 from screwlfd_drake.trial.skill_source import demonstration_path, learn_experiment_skill
-from screwlfd_drake.units import primitive_label, progress_text
+from screwlfd_drake.display.units import primitive_label, progress_text
 
 TASK = "peg"
 UNFINISHED = 0.6

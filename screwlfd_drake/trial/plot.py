@@ -21,7 +21,7 @@ import numpy as np
 from screwlfd_drake.demonstrations.atomic_write import atomic_write
 from screwlfd_drake.systems.modes import SkillMode
 from screwlfd_drake.trial.result import TrialResult
-from screwlfd_drake.units import UNIT, primitive_label, progress_text, shown
+from screwlfd_drake.display.units import UNIT, primitive_label, progress_text, shown
 
 _MODE_COLORS = {
     "START": "#a0a0a0", "FREE_SPACE": "#e0e0e0", "SPIRAL_SEARCH": "#fff09a",

@@ -20,7 +20,7 @@ from typing import Dict, List
 import numpy as np
 
 from screwlfd_drake.systems.modes import EndReason, SkillMode
-from screwlfd_drake.units import progress_text
+from screwlfd_drake.display.units import progress_text
 
 
 @dataclass

@@ -13,7 +13,7 @@ import time
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 
-from screwlfd_drake.progress import SimProgress
+from screwlfd_drake.display.progress import SimProgress
 from screwlfd_drake.systems.modes import TERMINAL_MODES, EndReason, SkillMode
 from screwlfd_drake.trial.diagram import build_diagram
 from screwlfd_drake.trial.result import ReleaseJudge, judge_hardware, judge_simulated
@@ -21,7 +21,7 @@ from screwlfd_drake.trial.scenario import Experiment
 from screwlfd_drake.trial.skill_source import learn_experiment_skill
 from screwlfd_drake.station.replay import live_viewer, make_meshcat
 from screwlfd_drake.station.replay import write_html_replay
-from screwlfd_drake.units import progress_text
+from screwlfd_drake.display.units import progress_text
 
 # Simulated seconds per AdvanceTo: the granularity of the progress bar.
 _CHUNK_S = 0.5
