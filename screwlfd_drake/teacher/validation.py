@@ -9,7 +9,9 @@ is scored against, so a recording that breaks a rule is an error
 - the touch: the contact onset falls in the hand's contact phase (a guarded
   touch that ran out of travel without feeling the part is no touch), with
   |F| below the threshold before it and at the threshold there;
-- the presses: a phase that keeps an axial force reaches at least half of it;
+- the presses: a phase that holds still and presses reaches at least half
+  of its force (one that moves while pressing, as the lock's centring,
+  only leans: the key drops into the keyway under it);
 - the ground truth: boundaries strictly increasing, one per segment phase
   (plus the onset if it starts a segment), the first at the onset if it
   starts one, after it otherwise; samples every 1 ms.
@@ -45,11 +47,13 @@ def problems(task, recording, success):
     if onset < 1 or f[:onset].max() >= threshold or f[onset] < threshold:
         out.append(f"|F| crosses {threshold} N elsewhere than at the onset (sample {onset})")
     for i, ph in enumerate(hand.phases):
-        press = getattr(ph, "press_N", 0.0)
-        span = phase == i
-        if press > 0 and span.any() and -demo.force_E[span, 2].min() < PRESS_REACHED * press:
-            out.append(f"phase {ph.name} pressed at most {-demo.force_E[span, 2].min():.1f} N "
-                       f"of its {press:.1f} N")
+        press = getattr(ph, "press_N", 0.0)     # (the screw's phases have none)
+        span = np.flatnonzero(phase == i)
+        if press <= 0 or len(span) == 0:
+            continue
+        pushed = -demo.force_E[span, 2].min()
+        if ph.target is None and pushed < PRESS_REACHED * press:
+            out.append(f"phase {ph.name} pressed at most {pushed:.1f} N of its {press:.1f} N")
     b = np.asarray(demo.boundaries)
     expected = len(hand.segment_phases) + bool(hand.onset_starts_segment)
     if len(b) != expected or np.any(np.diff(b) <= 0) or b[-1] >= demo.num_samples or \
