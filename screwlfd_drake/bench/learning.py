@@ -2,7 +2,7 @@
 
 1. `learn()` on a synthetic 30 s, 1 kHz demonstration (about 14 known
    motions): total time and each stage, the median of several runs (goal:
-   under 1 s on this machine).
+   at most 0.3 s on an idle machine).
 2. The paper's reduced-parameter fit (s, q, h, scale) against the full fit
    with one theta per sample, on the same segments: solve time (and ratio)
    and accuracy against the true screws (axis angle, axis line distance,
@@ -70,7 +70,7 @@ def run(quick=False):
     total, stages, skill, trace = learning_times(demo, 1 if quick else 5)
     rows = [("demonstration", f"{demo.duration:.1f} s at {demo.sample_rate_hz:.0f} Hz, "
                               f"{demo.num_samples} samples, {len(truth.motions)} motions"),
-            ("learn() total (median)", f"{total:.3f} s (goal < 1 s)"),
+            ("learn() total (median)", f"{total:.3f} s (goal <= 0.3 s idle)"),
             ("primitives found", f"{len(skill.primitives)} of {len(truth.motions)}")]
     rows += [(f"  stage: {k}", f"{v * 1e3:.1f} ms") for k, v in stages.items()]
     res = reduced_vs_full(trace, truth, 3 if quick else 8)

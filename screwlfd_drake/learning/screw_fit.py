@@ -275,10 +275,13 @@ def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30):
         while damping < 1e8:
             dV = -np.linalg.solve(H + damping * np.diag(np.diag(H)), g)
             trial = evaluate(V + dV)
-            if trial[0] <= cost:
+            if trial[0] <= cost or trial[0] <= cost * (1 + 1e-12):
                 break
             damping = max(1e-3, 10 * damping)
-        else:  # no descent left along any damped step: at the optimum to rounding
+        else:  # no descent left along any damped step
+            converged = True
+            break
+        if trial[0] > cost:  # no change beyond rounding: at the optimum
             converged = True
             break
         drop = cost - trial[0]
