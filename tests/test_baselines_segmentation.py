@@ -98,7 +98,9 @@ def test_kts_at_4000_frames_is_fast_and_small():
     tracemalloc.stop()
     assert starts == list(range(0, 4000, 800))
     assert peak < 50e6
-    assert seconds < 0.4  # 0.2 s on an idle machine; twice that under a shared load
+    # About 0.1 s idle (the bench); the bound only catches an O(n^2)-memory
+    # search (15 s) on a loaded, shared machine.
+    assert seconds < 3.0
 
 
 def test_awe_needs_a_waypoint_at_a_corner_only():

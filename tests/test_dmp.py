@@ -138,5 +138,6 @@ def test_one_step_is_a_few_microseconds(free_space):
     t0 = time.perf_counter()
     for _ in range(2000):
         s = dmp.step(s, 0.001)
-    # About 10 us on this machine; the margin is for a shared, loaded one.
-    assert (time.perf_counter() - t0) / 2000 < 50e-6
+    # About 10 us idle (the bench, against 155 us before); the margin is for
+    # a shared, loaded machine.
+    assert (time.perf_counter() - t0) / 2000 < 100e-6

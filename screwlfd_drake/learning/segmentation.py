@@ -25,18 +25,16 @@ Steps, each a function here:
    (`merge_similar`);
 7. dwell cleanup: segments below both 5 mm and 10 deg are merged into a
    neighbour (`cleanup_dwells`), after which step 6 is repeated;
-8. boundaries at the motion onset (`place_at_onsets`): the boundaries now
-   decided only by twist direction move to where the new motion starts,
-   the end of the still interval between the two motions (or the speed
-   minimum where there is none), searched between the old segment's last
-   speed peak and the new one's first (a smooth onset shows its new
-   direction only some 100 ms after the hand starts to move).
+8. boundaries at the motion onset (`place_at_onsets`): each boundary, once
+   decided by direction, moves to where the new motion starts (a smooth
+   onset shows its direction only some 100 ms after the hand moves).
 
 Rules the paper leaves implicit, ours: a part a block shows none of counts
 against the segment only if the segment's ratio of rotation to translation
 says it should be visible in that block (a slow block cannot show a small
 part); a segment younger than the hysteresis minimum (2 mm and 5 deg of net
-motion) only grows, so its own slow start cannot split it.
+motion) only grows, so its own slow start cannot split it; a direction
+measured while barely moving counts for little (`step_costs`).
 
 Index conventions: N poses give N-1 steps; step i moves pose i to pose i+1.
 A boundary at step k starts a new segment at pose k; segments are pose index
@@ -270,12 +268,11 @@ def segment_features(F, cfg, rate_hz=1000.0):
 def place_at_onsets(F, segments, cfg, min_moving):
     """Step 8: each boundary moved to the onset of the motion after it.
 
-    Between segments A and B, within a block either side of their boundary:
-    the step k_dir where B's directions take over from A's (`refine_in_block`
-    over that wider window), then the speed minimum within a block before
-    k_dir to half a block after it (the new motion starts before its
-    direction shows; a continuously turning path shows it before the
-    slowdown), and there the onset (`motion_onset`).
+    Within a block either side of the boundary of segments A and B: k_dir,
+    where B's directions take over (`refine_in_block`), then the onset at the
+    speed minimum from a block before k_dir to half a block after it
+    (`motion_onset`: the motion starts before its direction shows; a turning
+    path shows it before the slowdown).
     """
     L = cfg.block_length_samples
     segs = [list(s) for s in segments]
