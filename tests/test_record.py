@@ -56,8 +56,14 @@ def test_record_reproduces_the_teachers_demonstration(teacher_and_recording):
     # Within a tenth of a real wrist sensor's noise (~0.1 N): the loopback sensor
     # adds none; what is left (0.8 mN) is the bundled t being float32 while the
     # playback runs on exact 1 ms ticks, at the contact's fastest force changes.
-    assert np.abs(got.force_E - demo.force_E).max() < 1e-2
-    assert np.abs(got.torque_E - demo.torque_E).max() < 1e-3
+    # The recording is tared over its first 0.2 s (the teacher's sensor read
+    # 0.13 N there): compare with the teacher's wrench tared the same way.
+    still = int(np.sum(got.t < 0.2))
+    np.testing.assert_allclose(recording.tare[3:], demo.force_E[:still].mean(axis=0), atol=1e-4)
+    force, torque = (demo.force_E - recording.tare[3:], demo.torque_E - recording.tare[:3])
+    assert np.abs(got.force_E - force).max() < 1e-2
+    assert np.abs(got.torque_E - torque).max() < 1e-3
+    assert "tared over the first 200 ms" in recording.tare_note
     assert (got.gripper_closed == 1).all()
 
 

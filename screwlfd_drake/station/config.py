@@ -55,6 +55,9 @@ class HardwareStationConfig:
     panda_status_max_age_s: float = 0.02
     ft_max_age_s: float = 0.02
     hand_status_max_age_s: float = 0.1
+    # Before each hardware trial the sensor is tared over this long with the
+    # arm held still at its start (station/tare.py); 0: no tare.
+    tare_window_s: float = 0.2
 
 
 @dataclass
@@ -148,6 +151,9 @@ def check_station_config(c: StationConfig, label="station") -> StationConfig:
                  "ft_max_age_s", "hand_status_max_age_s"):
         at_least(f"hardware.{name}", getattr(hw, name), strict=True)
     at_least("hardware.wait_for_first_message_s", hw.wait_for_first_message_s)
+    if hw.tare_window_s != 0 and not 0.02 <= hw.tare_window_s <= 10:
+        bad("hardware.tare_window_s", f"must be 0 (no tare) or in [0.02, 10] s, "
+            f"got {hw.tare_window_s:g}")
     if not 0 <= hw.grasp_width < 0.08:
         bad("hardware.grasp_width", f"must be in [0, 0.08) m (the hand's stroke), "
             f"got {hw.grasp_width:g}")

@@ -8,7 +8,10 @@ new PANDA_STATUS message (a stamp greater than the last) is one sample:
     t          its stamp, from the first
     p_WE, quat the forward kinematics of its joints (the station's own)
     force_E, torque_E   wrench_E_measured of the tick its FT_SENSOR message of
-                        the same stamp arrived in (else the first after it)
+                        the same stamp arrived in (else the first after it),
+                        tared: minus its mean over the first tare_window_s,
+                        while the teacher has not started (skipped, and said
+                        so in `tare_note`, if it was not still then)
     gripper_closed      the opening below the middle of grasp and open width
 
 The recording stops after `duration_s`, on `stop()` (Ctrl-C sets it) or on a
@@ -41,6 +44,8 @@ class Recording:
     demonstration: object     # the Demonstration
     stopped_by: str           # duration | interrupt | fault: <channel ...>
     station_time_s: float
+    tare: np.ndarray          # (6,) the wrench removed [tx, ty, tz, fx, fy, fz]
+    tare_note: str            # what the tare did, in one line
 
 
 def record_demonstration(config: StationConfig = None, *, lcm=None, loopback=False,
@@ -107,8 +112,8 @@ def record_demonstration(config: StationConfig = None, *, lcm=None, loopback=Fal
                 stopped_by = "interrupt"
             break
     logs = {name: logger.FindLog(context).data() for name, logger in loggers.items()}
-    demo = _demonstration(logs, hw)
-    return Recording(demo, stopped_by, context.get_time())
+    demo, tare, note = _demonstration(logs, hw)
+    return Recording(demo, stopped_by, context.get_time(), tare, note)
 
 
 def _demonstration(logs, hw):
@@ -133,10 +138,26 @@ def _demonstration(logs, hw):
     ft_stamps = np.maximum.accumulate(np.nan_to_num(logs["stamps"][1, :n], neginf=-1.0))
     j = np.minimum(np.searchsorted(ft_stamps, stamps[k] - 1e-7), n - 1)
     wrench = logs["wrench_E_measured"][:, j].T
+    t = stamps[k] - stamps[k[0]]
+    tare, note = _tare(wrench[t < hw.tare_window_s], hw.tare_window_s)
+    wrench = wrench - tare
     middle = 0.5 * (hw.grasp_width + 2 * FINGER_OPEN)
     closed = (logs["hand.state"][0, k] < middle).astype(float)
-    return from_poses(stamps[k] - stamps[k[0]], R, p, wrench[:, 3:], wrench[:, :3],
-                      gripper_closed=closed)
+    return from_poses(t, R, p, wrench[:, 3:], wrench[:, :3], gripper_closed=closed), tare, note
+
+
+def _tare(window, window_s):
+    """(bias, note): the mean of a still window's wrench; zero if none or not still."""
+    from screwlfd_drake.station.tare import MAX_STILL_FORCE_STD_N, MAX_STILL_TORQUE_STD_NM
+    if window_s <= 0 or len(window) < 10:
+        return np.zeros(6), "not tared (hardware.tare_window_s is 0)"
+    std = window.std(axis=0)
+    if std[3:].max() > MAX_STILL_FORCE_STD_N or std[:3].max() > MAX_STILL_TORQUE_STD_NM:
+        return np.zeros(6), (f"not tared: the first {window_s * 1e3:.0f} ms were not still "
+                             f"(spread {std[3:].max():.2f} N); the wrench is as the sensor read it")
+    bias = window.mean(axis=0)
+    return bias, (f"tared over the first {window_s * 1e3:.0f} ms: force "
+                  f"[{', '.join(f'{x:.3f}' for x in bias[3:])}] N removed")
 
 
 class StopOnInterrupt:

@@ -125,11 +125,26 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
     confirms the task. q0: the arm's joint positions now, read from the
     driver's status if None (a loopback run must give them). With
     `loopback=True` (or a make_station.Loopback with stream switches) a
-    stand-in driver answers on an in-process LCM. The run stops at the tick
-    the station's watchdog faults (the station then holds the arm): reason
-    `stale_input`, the channel in `fault`.
+    stand-in driver answers on an in-process LCM. First the F/T sensor is
+    tared with the arm held still (station/tare.py; the bias removed is
+    log["ft_tare"]). The run stops at the tick the station's watchdog
+    faults (the station then holds the arm): reason `stale_input`, the
+    channel in `fault`.
     """
+    import dataclasses
+    import sys
+
+    import numpy as np
+
+    from screwlfd_drake.station.tare import measure_tare, tared
     skill = skill if skill is not None else learn_experiment_skill(e)
+    tare = None
+    if e.station.hardware.tare_window_s > 0:
+        tare = measure_tare(e.station, q0, lcm=lcm, loopback=bool(loopback))
+        e = dataclasses.replace(e, station=tared(e.station, tare))
+        q0 = tare.q0
+        if progress:
+            print(tare, file=sys.stderr, flush=True)
     td = build_diagram(e, skill, hardware=True, lcm=lcm, q0=q0, loopback=loopback)
     td.station.realtime_rate = realtime_rate
     simulator = Simulator(td.diagram)
@@ -148,4 +163,6 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
                                         on_step, progress=progress)
     except StationFaulted:
         wall = time.perf_counter() - start
-    return judge_hardware(td, skill, simulator.get_context(), wall)
+    result = judge_hardware(td, skill, simulator.get_context(), wall)
+    result.log["ft_tare"] = np.zeros(6) if tare is None else tare.bias
+    return result

@@ -1,0 +1,58 @@
+"""The hardware trial tares the wrist sensor first, with the arm held still."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.station.config import StationConfig
+from screwlfd_drake.station.ik import solve_ik
+from screwlfd_drake.station.make_station import Loopback
+from screwlfd_drake.station.panda import Q_HOME, make_control_plant
+from screwlfd_drake.station.tare import measure_tare, tared
+from screwlfd_drake.trial.run import run_hardware_trial
+from screwlfd_drake.trial.scenario import DemonstrationSource, SimulationSettings, make_experiment
+from screwlfd_drake.trial.skill_source import learn_experiment_skill
+
+# A miscalibrated sensor: what the station subtracts is off by this much.
+OFFSET = [0.01, -0.02, 0.03, 1.5, -0.7, 0.4]
+
+
+def test_the_tare_measures_the_offset_and_removes_it():
+    config = StationConfig()
+    config.hardware.ft_bias = list(OFFSET)
+    tare = measure_tare(config, Q_HOME, loopback=True)
+    np.testing.assert_allclose(tare.bias, -np.array(OFFSET), atol=1e-9)
+    assert tare.samples >= 190 and tare.std.max() < 1e-9
+    np.testing.assert_allclose(tared(config, tare).hardware.ft_bias, 0.0, atol=1e-9)
+    assert "tared the F/T sensor over 200 ms" in str(tare)
+
+
+def test_a_stale_sensor_cannot_be_tared():
+    from screwlfd_drake.station.stream_relay import StreamSwitch
+    with pytest.raises(UserError, match="cannot tare the F/T sensor: FT_SENSOR stale"):
+        measure_tare(StationConfig(), Q_HOME,
+                     loopback=Loopback([StreamSwitch("FT_SENSOR", 0.05)]))
+
+
+@pytest.mark.parametrize("window", [0.0, 0.2])
+def test_a_hardware_trial_reads_zero_in_free_space_only_when_tared(window):
+    e = make_experiment(task="peg", direction="forward", simulated=False,
+                        demonstration=DemonstrationSource(teacher_seed=0),
+                        simulation=SimulationSettings(duration_s=1.0, log_period_s=0.01))
+    e.station.hardware.ft_bias = list(OFFSET)
+    e.station.hardware.tare_window_s = window
+    skill = learn_experiment_skill(e)
+    plant, frame_E = make_control_plant()
+    q0 = solve_ik(plant, frame_E, skill.forward_dmp.pose(skill.forward_dmp.initial_state()), Q_HOME)
+    result = run_hardware_trial(e, skill, loopback=True, q0=q0, realtime_rate=0.0)
+    offset_force = np.linalg.norm(OFFSET[3:])
+    if window:
+        assert result.peak_force_N < 0.05
+        np.testing.assert_allclose(result.log["ft_tare"], -np.array(OFFSET), atol=1e-6)
+    else:
+        assert abs(result.peak_force_N - offset_force) < 0.05
+        np.testing.assert_array_equal(result.log["ft_tare"], np.zeros(6))
+    assert e.station.hardware.ft_bias == OFFSET      # the caller's experiment is left as it was
+    assert dataclasses.is_dataclass(e)
