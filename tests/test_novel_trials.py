@@ -1,0 +1,66 @@
+"""Full novel-object trials on the simulated station (slow): each task's skill
+learned from its ORIGINAL task's bundled demonstration (seed 0, complete),
+moved onto the novel fixture's nominal pose, run forward against the
+seeded fixture error of randomization seed 1 (experiments/novel_*.yaml).
+
+Known failures are marked `xfail(strict=True)` with the measured reason.
+"""
+
+import pytest
+
+from screwlfd_drake.trial.run import run_trial
+from tests.trial_helpers import check, experiment
+
+# Measured at seed 1 (2.02 threads): both screws turn 2.03 turns to the stop
+# in 75 s, then time out at 200 s.
+STOP_CHATTER = ("at the tightening stop progress never stalls: theta and tz chatter "
+                "(0 / -1.3 Nm every 10 ms) until the timeout; the place (0.55, 0.10) does it: "
+                "the M8 task there times out too, at (0.5, 0.10) both screws stall as the M8 does")
+CASES = [
+    ("novel_peg", "forward", None),
+    ("novel_battery", "forward", None),
+    ("novel_lock", "forward", None),
+    ("novel_screw", "forward", STOP_CHATTER),
+    ("novel_screw_pitch", "forward", STOP_CHATTER),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task, direction", [
+    pytest.param(t, d, id=f"{t}-{d}", marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
+    for t, d, why in CASES])
+def test_novel_object_trial(task, direction):
+    check(run_trial(experiment(task, direction)), 1.0)
+
+
+def _near_the_stop(name, xy):
+    """A screw task of `name` at (x, y), started 0.15 turns from its stop."""
+    from pydrake.math import RigidTransform
+
+    from screwlfd_drake.tasks import make_task
+    from screwlfd_drake.tasks.base import Task
+
+    class NearTheStop(type(make_task(name))):
+        def default_object_pose(self):
+            return RigidTransform([xy[0], xy[1], 0.1])
+
+        def randomize(self, rng):
+            X_WO = Task.randomize(self, rng)
+            self.threads_remaining = 0.15
+            return X_WO
+    return NearTheStop()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, xy", [
+    ("novel_screw", (0.5, 0.10)), ("novel_screw_pitch", (0.5, 0.10)),
+    pytest.param("screw", (0.55, 0.10), marks=pytest.mark.xfail(strict=True, reason=STOP_CHATTER))])
+def test_screw_stalls_at_its_stop_by_the_place_not_the_size(name, xy, monkeypatch):
+    """Started 0.15 turns from the stop (as tests/test_trials_screw.py): the
+    M10 and M6 stall at (0.5, 0.10) in 4.5 s; the M8 itself does not at 0.55 m."""
+    from screwlfd_drake.trial import diagram
+    monkeypatch.setattr(diagram, "make_task", lambda _: _near_the_stop(name, xy))
+    e = experiment(name, "forward")
+    e.simulation.duration_s = e.controller.supervisor.timeout_s = 8.0
+    result = run_trial(e)
+    assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
