@@ -5,7 +5,10 @@ import math
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import ContactDetectionConfig
+from screwlfd_drake.systems.modes import Flag
 from screwlfd_drake.wrench import force_norm
+
+_ON, _OFF = float(Flag.ON), float(Flag.OFF)
 
 
 class ContactDetector(LeafSystem):
@@ -22,7 +25,7 @@ class ContactDetector(LeafSystem):
 
     - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
       applies to the tool, in the EE frame E about E's origin.
-    - contact: 1-vector, 1.0 while in contact, else 0.0.
+    - contact: a `Flag`, ON while in contact.
     - onset_time: 1-vector, the time of the first sample of the latest
       contact (the start of the debounce window), NaN before any contact.
 
@@ -47,7 +50,7 @@ class ContactDetector(LeafSystem):
 
     def _update(self, context, state):
         f = force_norm(self._wrench.Eval(context))
-        in_contact = context.get_discrete_state(self._contact).GetAtIndex(0) > 0.5
+        in_contact = context.get_discrete_state(self._contact).GetAtIndex(0) == _ON
         count = context.get_discrete_state(self._count).GetAtIndex(0)
         toward_switch = f < self._off if in_contact else f >= self._on
         count = count + 1 if toward_switch else 0
@@ -55,6 +58,6 @@ class ContactDetector(LeafSystem):
             if not in_contact:
                 onset = context.get_time() - (self._ticks - 1) * self._period
                 state.get_mutable_vector(self._onset).SetAtIndex(0, onset)
-            state.get_mutable_vector(self._contact).SetAtIndex(0, 0.0 if in_contact else 1.0)
+            state.get_mutable_vector(self._contact).SetAtIndex(0, _OFF if in_contact else _ON)
             count = 0
         state.get_mutable_vector(self._count).SetAtIndex(0, count)

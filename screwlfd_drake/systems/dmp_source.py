@@ -1,10 +1,38 @@
 """DmpSource: a Cartesian DMP integrated at the control rate."""
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
+
+from screwlfd_drake.systems.modes import Flag
+
+_ON, _OFF = float(Flag.ON), float(Flag.OFF)
+
+
+class _Clock(NamedTuple):
+    """The rollout's clock; one discrete-state vector in this field order."""
+
+    running: bool = False     # started; cleared when enable drops, so its rise restarts
+    elapsed: float = 0.0      # s since the start
+    approach: float = 0.0     # m moved along the approach axis after the DMP ended
+
+    @classmethod
+    def read(cls, context, index):
+        running, elapsed, approach = context.get_discrete_state(index).get_value().tolist()
+        return cls(bool(running), elapsed, approach)
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+
+    @staticmethod
+    def read_approach(context, index):
+        """The approach field alone (read by every pose output)."""
+        return context.get_discrete_state(index).GetAtIndex(2)
 
 
 class DmpSource(LeafSystem):
@@ -20,14 +48,14 @@ class DmpSource(LeafSystem):
     - done
     @endsystem
 
-    - enable: 1-vector; on the first enabled tick the DMP starts from
+    - enable: a `Flag`; on the first enabled tick the DMP starts from
       X_WE_start, then it steps every tick while enabled; disabled, it holds
       its state, and the next enable starts it afresh.
     - X_WE_start: RigidTransform, read only on the starting tick (no
       feedthrough, so it may be wired to the pose command it feeds).
     - X_WE_desired: the DMP's pose, `dmp.pose(state)`, moved on along the
       approach axis once the DMP has ended (see below).
-    - done: 1-vector, 1 once the rollout has run for `dmp.duration` seconds
+    - done: a `Flag`, ON once the rollout has run for `dmp.duration` seconds
       and any guarded approach has gone its whole distance.
 
     Guarded approach (forward DMP): a DMP learned up to the demonstrated
@@ -62,7 +90,7 @@ class DmpSource(LeafSystem):
         initial = np.asarray(dmp.initial_state(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0])), float)
         self._enable = self.DeclareVectorInputPort("enable", 1)
         self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
-        self._clock = self.DeclareDiscreteState(3)  # [running, elapsed s, approach m]
+        self._clock = self.DeclareDiscreteState(np.array(_Clock(), float))
         self._dmp_state = self.DeclareDiscreteState(initial)
         self._done = self.DeclareDiscreteState(1)
         self.DeclareAbstractOutputPort(
@@ -72,36 +100,38 @@ class DmpSource(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        running, elapsed, approach = context.get_discrete_state(self._clock).get_value()
-        if self._enable.Eval(context)[0] < 0.5:
-            if running:
-                state.get_mutable_vector(self._clock).SetAtIndex(0, 0.0)
+        clock = _Clock.read(context, self._clock)
+        if self._enable.Eval(context)[0] != _ON:
+            if clock.running:
+                clock._replace(running=False).write(state, self._clock)
             return
-        if not running:
+        if not clock.running:
             X = self._start.Eval(context)
             x = self._dmp.initial_state(X.translation(), X.rotation().ToQuaternion().wxyz())
-            elapsed, approach = 0.0, 0.0
+            clock = _Clock(running=True)
         else:
             x = self._dmp.step(context.get_discrete_state(self._dmp_state).get_value(), self._dt)
-            elapsed += self._dt
+            elapsed = clock.elapsed + self._dt
+            approach = clock.approach
             if elapsed > self._duration:
                 approach = min(approach + self._approach_step, self._approach_max)
+            clock = _Clock(True, elapsed, approach)
         state.get_mutable_vector(self._dmp_state).SetFromVector(x)
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, elapsed, approach])
-        ended = elapsed >= self._duration - 1e-9 and approach >= self._approach_max
-        state.get_mutable_vector(self._done).SetAtIndex(0, float(ended))
+        clock.write(state, self._clock)
+        ended = clock.elapsed >= self._duration - 1e-9 and clock.approach >= self._approach_max
+        state.get_mutable_vector(self._done).SetAtIndex(0, _ON if ended else _OFF)
 
     def _pose(self, state):
         if self._split_pose:
             # Drake's own quaternion-to-matrix costs a tenth of a numpy one per call.
             q = self._dmp.quaternion(state)
-            return RigidTransform(RotationMatrix(Quaternion(q / np.linalg.norm(q))),
+            return RigidTransform(RotationMatrix(Quaternion(q / math.sqrt(q @ q))),
                                   self._dmp.position(state))
         return self._dmp.pose(state)
 
     def _calc_pose(self, context, output):
         X = self._pose(context.get_discrete_state(self._dmp_state).get_value())
-        approach = context.get_discrete_state(self._clock).GetAtIndex(2)
+        approach = _Clock.read_approach(context, self._clock)
         if approach > 0.0:
             X = RigidTransform(X.rotation(), X.translation() + X.rotation().matrix() @ (self._axis * approach))
         output.set_value(X)

@@ -1,10 +1,26 @@
 """Integer codes the controller systems exchange on their vector ports.
 
 Drake vector ports carry floats; these enums name the values. `mode` and
-`end_reason` are also what a trial log records.
+`end_reason` are also what a trial log records. The values are written as
+exact floats, so a reader compares them with `==`, not with a threshold.
 """
 
 from enum import IntEnum
+
+
+class Flag(IntEnum):
+    """A 1-vector on/off port (enable, contact, done, abort, released)."""
+
+    OFF = 0
+    ON = 1
+
+
+class SpiralStatus(IntEnum):
+    """SpiralSearch's `status` output, read by the SkillSupervisor."""
+
+    EXHAUSTED = -1      # the spiral passed max_radius_m
+    SEARCHING = 0
+    FOUND = 1
 
 
 class SkillMode(IntEnum):

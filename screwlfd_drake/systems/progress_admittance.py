@@ -1,16 +1,38 @@
 """ProgressAdmittance: the 1D admittance on the progress speed along a screw."""
 
 import math
+from typing import NamedTuple
 
+import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import LoadWeights, ProgressAdmittanceConfig
+from screwlfd_drake.systems.modes import Flag
 from screwlfd_drake.wrench import scalar_load
+
+_ON, _OFF = float(Flag.ON), float(Flag.OFF)
 
 
 def nominal_speed(primitive):
     """theta_dot_0 = theta_end / duration_s (rad/s for screws, m/s for translations)."""
     return abs(float(primitive.theta_end)) / float(primitive.duration_s)
+
+
+class _Internal(NamedTuple):
+    """The admittance's own state; one discrete-state vector in this field order."""
+
+    v: float = 0.0            # theta_dot - theta_dot_0, the admittance's speed
+    stall_ticks: int = 0      # consecutive ticks below the stall speed
+    epoch: int = -1           # the latched primitive_epoch; -1 before the first
+    index: int = 0            # the latched primitive_index
+
+    @classmethod
+    def read(cls, context, index):
+        v, stall_ticks, epoch, primitive = context.get_discrete_state(index).get_value().tolist()
+        return cls(v, int(stall_ticks), int(epoch), int(primitive))
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
 
 
 class ProgressAdmittance(LeafSystem):
@@ -38,9 +60,9 @@ class ProgressAdmittance(LeafSystem):
     - primitive_index: which primitive of the constructor's list is active.
     - primitive_epoch: a counter; every change restarts progress from
       theta = 0 for the primitive then at primitive_index.
-    - enable: 1 to integrate; 0 freezes theta (e.g. while regrasping).
+    - enable: a `Flag`; ON integrates, OFF freezes theta (e.g. while regrasping).
     - theta, theta_dot: progress and its speed.
-    - done: 1 once theta_dot has stayed below termination_speed_fraction of
+    - done: a `Flag`, ON once theta_dot has stayed below termination_speed_fraction of
       the nominal speed for termination_duration_s (latched until restart).
     - load: the scalar load L of the last tick (see `wrench.scalar_load`).
 
@@ -78,8 +100,7 @@ class ProgressAdmittance(LeafSystem):
         self._theta_dot = self.DeclareDiscreteState(1)
         self._done = self.DeclareDiscreteState(1)
         self._load = self.DeclareDiscreteState(1)
-        # [v, stall ticks, latched epoch, latched index]; epoch -1 = none yet.
-        self._internal = self.DeclareDiscreteState([0.0, 0.0, -1.0, 0.0])
+        self._internal = self.DeclareDiscreteState(np.array(_Internal(), float))
         self.DeclareStateOutputPort("theta", self._theta)
         self.DeclareStateOutputPort("theta_dot", self._theta_dot)
         self.DeclareStateOutputPort("done", self._done)
@@ -87,30 +108,30 @@ class ProgressAdmittance(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        v, stall, epoch, index = context.get_discrete_state(self._internal).get_value()
+        internal = _Internal.read(context, self._internal)
         new_epoch = self._epoch.Eval(context)[0]
-        if new_epoch != epoch:
+        if new_epoch != internal.epoch:
             index = min(max(int(self._index.Eval(context)[0]), 0), len(self._speed) - 1)
-            state.get_mutable_vector(self._internal).SetFromVector([0.0, 0.0, new_epoch, index])
+            _Internal(epoch=int(new_epoch), index=index).write(state, self._internal)
             state.get_mutable_vector(self._theta).SetAtIndex(0, 0.0)
             state.get_mutable_vector(self._theta_dot).SetAtIndex(0, self._speed[index])
-            state.get_mutable_vector(self._done).SetAtIndex(0, 0.0)
+            state.get_mutable_vector(self._done).SetAtIndex(0, _OFF)
             state.get_mutable_vector(self._load).SetAtIndex(0, 0.0)
             return
-        if epoch < 0 or self._enable.Eval(context)[0] < 0.5:
+        if internal.epoch < 0 or self._enable.Eval(context)[0] != _ON:
             return
-        i = int(index)
+        i = internal.index
         axis = self._axis.Eval(context)
         load = scalar_load(self._wrench.Eval(context), axis[:3], axis[3:], self._weights[i])
         # Exact step of v' = -(B v + L) / M with L held over the tick.
         steady = -load / self._damping[i]
-        v = steady + (v - steady) * self._decay[i]
+        v = steady + (internal.v - steady) * self._decay[i]
         theta_dot = self._speed[i] + v
         theta = context.get_discrete_state(self._theta).GetAtIndex(0) + theta_dot * self._dt
-        stall = stall + 1 if theta_dot < self._stall_fraction * self._speed[i] else 0
-        state.get_mutable_vector(self._internal).SetFromVector([v, stall, epoch, index])
+        stall = internal.stall_ticks + 1 if theta_dot < self._stall_fraction * self._speed[i] else 0
+        _Internal(v, stall, internal.epoch, i).write(state, self._internal)
         state.get_mutable_vector(self._theta).SetAtIndex(0, theta)
         state.get_mutable_vector(self._theta_dot).SetAtIndex(0, theta_dot)
         state.get_mutable_vector(self._load).SetAtIndex(0, load)
         if stall >= self._stall_ticks:
-            state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
+            state.get_mutable_vector(self._done).SetAtIndex(0, _ON)

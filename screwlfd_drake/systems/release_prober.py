@@ -1,6 +1,7 @@
 """ReleaseProber: periodic circular dither and a median-load test for contact release."""
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -8,6 +9,9 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import ReleaseProbingConfig
+from screwlfd_drake.systems.modes import Flag
+
+_ON = float(Flag.ON)
 
 
 def orthonormal_pair(s):
@@ -17,6 +21,36 @@ def orthonormal_pair(s):
     u = np.cross(helper, s)
     u /= np.linalg.norm(u)
     return u, np.cross(s, u)
+
+
+class _Schedule(NamedTuple):
+    """Where the probing schedule is; one discrete-state vector in this field order."""
+
+    epoch: int = -1           # the latched primitive_epoch; -1 before the first
+    ticks: int = 0            # enabled ticks since the epoch started
+
+    @classmethod
+    def read(cls, context, index):
+        epoch, ticks = context.get_discrete_state(index).get_value().tolist()
+        return cls(int(epoch), int(ticks))
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+
+
+class _Basis(NamedTuple):
+    """The running probe's circle plane: unit u, w orthogonal to the axis (one 6-vector)."""
+
+    u: np.ndarray
+    w: np.ndarray
+
+    @classmethod
+    def read(cls, context, index):
+        v = context.get_discrete_state(index).get_value()
+        return cls(v[:3], v[3:])
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(np.concatenate([self.u, self.w]))
 
 
 class ReleaseProber(LeafSystem):
@@ -42,11 +76,11 @@ class ReleaseProber(LeafSystem):
     - axis_E: 6-vector [s_E, q_E]; the dither is orthogonal to s_E.
     - X_WE_nominal: RigidTransform, the pose to dither about.
     - primitive_epoch: each change restarts the schedule and clears released.
-    - enable: 1-vector; 0 passes the nominal pose through untouched.
+    - enable: a `Flag`; OFF passes the nominal pose through untouched.
     - X_WE_desired: X_WE_nominal moved by offset_E in its own frame (direct
       feedthrough of the nominal pose).
     - offset_E: 3-vector, the current dither offset in the EE frame.
-    - released: 1 once a probe found median |L| < load_threshold (latched
+    - released: a `Flag`, ON once a probe found median |L| < load_threshold (latched
       until the next epoch).
     - median_load: median |L| of the last finished probe (NaN before one).
 
@@ -69,8 +103,8 @@ class ReleaseProber(LeafSystem):
         self._nominal = self.DeclareAbstractInputPort("X_WE_nominal", AbstractValue.Make(RigidTransform()))
         self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
         self._enable = self.DeclareVectorInputPort("enable", 1)
-        self._clock = self.DeclareDiscreteState([-1.0, 0.0])  # [epoch, ticks]
-        self._basis = self.DeclareDiscreteState(6)              # u, w of the running probe
+        self._schedule = self.DeclareDiscreteState(np.array(_Schedule(), float))
+        self._basis = self.DeclareDiscreteState(6)
         self._samples = self.DeclareDiscreteState(self._window_ticks)
         self._offset = self.DeclareDiscreteState(3)
         self._released = self.DeclareDiscreteState(1)
@@ -84,31 +118,31 @@ class ReleaseProber(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        epoch, ticks = context.get_discrete_state(self._clock).get_value()
+        schedule = _Schedule.read(context, self._schedule)
         new_epoch = self._epoch.Eval(context)[0]
-        if new_epoch != epoch:
-            state.get_mutable_vector(self._clock).SetFromVector([new_epoch, 0.0])
+        if new_epoch != schedule.epoch:
+            _Schedule(epoch=int(new_epoch)).write(state, self._schedule)
             state.get_mutable_vector(self._offset).SetZero()
             state.get_mutable_vector(self._released).SetAtIndex(0, 0.0)
             state.get_mutable_vector(self._median).SetAtIndex(0, math.nan)
             return
-        enabled = self._enable.Eval(context)[0] > 0.5
-        released = context.get_discrete_state(self._released).GetAtIndex(0) > 0.5
+        enabled = self._enable.Eval(context)[0] == _ON
+        released = context.get_discrete_state(self._released).GetAtIndex(0) == _ON
         if not enabled or released:
             if context.get_discrete_state(self._offset).get_value().any():
                 state.get_mutable_vector(self._offset).SetZero()
             return
-        ticks += 1
-        state.get_mutable_vector(self._clock).SetAtIndex(1, ticks)
-        j = int(ticks - 1) % self._period_ticks - (self._period_ticks - self._window_ticks)
+        ticks = schedule.ticks + 1
+        _Schedule(schedule.epoch, ticks).write(state, self._schedule)
+        # j: the tick within the probe window at the end of each period (< 0: between probes).
+        j = (ticks - 1) % self._period_ticks - (self._period_ticks - self._window_ticks)
         if j < 0:
             return
         if j == 0:
-            u, w = orthonormal_pair(self._axis.Eval(context)[:3])
-            state.get_mutable_vector(self._basis).SetFromVector(np.concatenate([u, w]))
+            basis = _Basis(*orthonormal_pair(self._axis.Eval(context)[:3]))
+            basis.write(state, self._basis)
         else:
-            basis = context.get_discrete_state(self._basis).get_value()
-            u, w = basis[:3], basis[3:]
+            basis = _Basis.read(context, self._basis)
         state.get_mutable_vector(self._samples).SetAtIndex(j, abs(self._load.Eval(context)[0]))
         if j == self._window_ticks - 1:
             samples = np.array(context.get_discrete_state(self._samples).get_value())
@@ -117,11 +151,11 @@ class ReleaseProber(LeafSystem):
             state.get_mutable_vector(self._median).SetAtIndex(0, median)
             state.get_mutable_vector(self._offset).SetZero()
             if median < self._threshold:
-                state.get_mutable_vector(self._released).SetAtIndex(0, 1.0)
+                state.get_mutable_vector(self._released).SetAtIndex(0, _ON)
             return
         phi = 2.0 * math.pi * self._turns * (j + 1) / self._window_ticks
         state.get_mutable_vector(self._offset).SetFromVector(
-            self._radius * ((math.cos(phi) - 1.0) * u + math.sin(phi) * w))
+            self._radius * ((math.cos(phi) - 1.0) * basis.u + math.sin(phi) * basis.w))
 
     def _calc_pose(self, context, output):
         X = self._nominal.Eval(context)

@@ -1,5 +1,7 @@
 """ScrewPrimitiveGenerator: the nominal pose T0 exp(xi theta) of the active primitive."""
 
+from typing import NamedTuple
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
@@ -24,6 +26,29 @@ class _Axis:
             return np.eye(3), self.s * theta
         R = axis_angle_matrix(self.s, theta)
         return R, self.q - R @ self.q + (self.h * theta) * self.s
+
+
+class _Latch(NamedTuple):
+    """The latched primitive and its start pose T0; one discrete-state vector in this field order."""
+
+    epoch: int                # the latched primitive_epoch; -1 before the first
+    index: int                # the latched primitive_index
+    R0: np.ndarray            # 3x3, T0's rotation (stored row-major)
+    p0: np.ndarray            # T0's translation
+
+    @classmethod
+    def read(cls, context, index):
+        v = context.get_discrete_state(index).get_value()
+        return cls(int(v[0]), int(v[1]), v[2:11].reshape(3, 3), v[11:14])
+
+    @staticmethod
+    def read_epoch(context, index):
+        """The epoch field alone (read every tick)."""
+        return context.get_discrete_state(index).GetAtIndex(0)
+
+    @staticmethod
+    def vector(epoch, index, X0):
+        return np.concatenate([[epoch, index], pose_to_vector(X0)])
 
 
 class ScrewPrimitiveGenerator(LeafSystem):
@@ -91,9 +116,7 @@ class ScrewPrimitiveGenerator(LeafSystem):
         self._index = self.DeclareVectorInputPort("primitive_index", 1)
         self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
         self._rewind = self.DeclareVectorInputPort("rewind_angle", 1)
-        # [epoch, index, R0 row-major (9), p0 (3)]; epoch -1 = nothing latched.
-        self._latch = self.DeclareDiscreteState(
-            np.concatenate([[-1.0, 0.0], pose_to_vector(RigidTransform())]))
+        self._latch = self.DeclareDiscreteState(_Latch.vector(-1, 0, RigidTransform()))
         latch_ticket = self.discrete_state_ticket(self._latch)
         theta_ticket = self.input_port_ticket(self._theta.get_index())
         self.DeclareAbstractOutputPort(
@@ -110,18 +133,18 @@ class ScrewPrimitiveGenerator(LeafSystem):
 
     def _update(self, context, state):
         epoch = self._epoch.Eval(context)[0]
-        if epoch == context.get_discrete_state(self._latch).GetAtIndex(0):
+        if epoch == _Latch.read_epoch(context, self._latch):
             return
+        latch = _Latch.read(context, self._latch)
         index = min(max(int(self._index.Eval(context)[0]), 0), len(self._axes) - 1)
-        latch = context.get_discrete_state(self._latch)
-        follows = latch.GetAtIndex(0) >= 0 and index != int(latch.GetAtIndex(1))
+        follows = latch.epoch >= 0 and index != latch.index
         X0 = (self._measured if follows else self._start).Eval(context)
-        state.get_mutable_vector(self._latch).SetFromVector(
-            np.concatenate([[epoch, index], pose_to_vector(X0)]))
+        state.get_mutable_vector(self._latch).SetFromVector(_Latch.vector(int(epoch), index, X0))
 
     def _latched(self, context):
-        v = context.get_discrete_state(self._latch).get_value()
-        return v[0] >= 0, self._axes[int(v[1])], v[2:11].reshape(3, 3), v[11:14]
+        """(active, axis, R0, p0) of the latched primitive."""
+        latch = _Latch.read(context, self._latch)
+        return latch.epoch >= 0, self._axes[latch.index], latch.R0, latch.p0
 
     def _calc_desired(self, context, output):
         active, axis, R0, p0 = self._latched(context)

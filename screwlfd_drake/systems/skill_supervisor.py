@@ -8,7 +8,10 @@ from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import (
-    TERMINAL_MODES, AdmittanceMode, EndReason, PoseSource, SkillMode)
+    TERMINAL_MODES, AdmittanceMode, EndReason, Flag, PoseSource, SkillMode, SpiralStatus)
+
+_ON = float(Flag.ON)
+_FOUND, _EXHAUSTED = float(SpiralStatus.FOUND), float(SpiralStatus.EXHAUSTED)
 
 _SOURCE = {
     SkillMode.START: PoseSource.MEASURED,
@@ -79,56 +82,41 @@ class SkillSupervisor(LeafSystem):
     - end_reason
     @endsystem
 
-    Inputs are the 1-vector flags of the other systems (ContactDetector
-    contact, SpiralSearch status, ProgressAdmittance done, ReleaseProber
-    released, WrenchSafety abort, DmpSource done, ScrewPrimitiveGenerator
-    rotation and theta_measured); an input a direction never reads
-    may stay unconnected
-    (forward never reads `released`, reverse never `contact` nor
-    `spiral_status`). Outputs: `mode` a SkillMode, `pose_source` a
-    PoseSource for the PoseSelector, the active primitive's index and epoch
-    (a counter bumped at every primitive start, which restarts progress and
-    latches the generator's start pose), enables for the progress
-    admittance, release prober, spiral search and DMP, the
-    CartesianAdmittance mode (frozen in a safe hold), the regrasp rewind
-    angle, `hand.command` (1 close / grasp, 0 open) and `end_reason` an
-    EndReason (0 while running).
+    Inputs (1-vectors): `Flag`s contact, progress_done, released, abort,
+    dmp_done; spiral_status a `SpiralStatus`; rotation and theta_measured
+    from the ScrewPrimitiveGenerator. An input a direction never reads may
+    stay unconnected (forward: released; reverse: contact, spiral_status).
+    Outputs: `mode` a SkillMode, `pose_source` a PoseSource for the
+    PoseSelector, the active primitive's index and epoch (bumped at every
+    primitive start: progress restarts, the generator latches its start
+    pose), `Flag` enables for the progress admittance, release prober,
+    spiral search and DMP, `admittance_mode` an AdmittanceMode, the regrasp
+    rewind angle, `hand.command` (1 close, 0 open) and `end_reason` an
+    EndReason (NONE while running).
 
     Forward: START -> FREE_SPACE (DMP) -> on contact SPIRAL_SEARCH when the
-    skill's approach was blocked, else straight on -> PRIMITIVE k for k = 0..N-1,
+    skill needs alignment, else straight on -> PRIMITIVE k for k = 0..N-1,
     each until progress stalls -> DONE. Reverse: START -> PRIMITIVE k (the
     reversed primitives), each until released or stalled -> RELEASED after
     the last -> REVERSE_DMP -> DONE. With regrasp enabled, a primitive whose
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
     (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
     primitive again from the new pose. From any mode: SAFE_HOLD on abort,
-    TIMEOUT after timeout_s; both hold the last pose.
+    TIMEOUT after timeout_s; both hold the last pose (admittance FROZEN).
+    Without `free_space` (no DMP) the forward skill starts at PRIMITIVE 0
+    and the reverse one is DONE once released.
 
-    Early stall (ours, beyond the paper): the demonstration's alignment
-    check can miss a blocked approach, e.g. when the demonstrator slid over
-    the surface into the hole by less than the segmentation keeps. So if
-    the first forward primitive stalls before the measured pose has made
-    `early_stall_theta` of progress, the approach is taken as blocked after all: one
-    spiral search, then the first primitive again. None disables this.
+    Early stall (ours; `early_stall_theta` None disables it): a first
+    forward primitive that stalls with theta_measured below
+    early_stall_theta, before any search, goes to SPIRAL_SEARCH once, then
+    PRIMITIVE 0 again.
 
-    `free_space` False
-    (a skill whose demonstration starts in contact, so it has no DMP): the
-    forward skill starts at PRIMITIVE 0 and the reverse one is DONE once
-    released.
-
-    Every transition has a one-tick handover: the new epoch and enables are
-    visible at once, so the systems that latch a start pose read it on the
-    next tick, while pose_source and rewind_angle switch only after that
-    tick. Their start pose is then the pose still being commanded, and the
-    command stays continuous across the switch. The exception is the
-    handover from one primitive to the next: each primitive starts from the
-    current pose (the paper), so the generator latches the measured pose
-    and admittance_mode is RESET for that tick. A primitive ends stalled,
-    its desired pose driven into the obstacle until the load stopped it
-    (for the lock's insertion 0.5 x 20 N); carried over, that push loads
-    the next primitive (the key's turn read it as a 19 N axial load). The
-    same holds from the spiral search into a primitive: the search's found
-    pose is the measured one, and the correction of its press is reset.
+    Handover: every transition spends one tick in which the new epoch and
+    enables are visible while pose_source and rewind_angle still hold, so a
+    system that latches a start pose reads the pose still commanded. Into a
+    different primitive, or from the spiral into a primitive, the start is
+    the measured pose instead and admittance_mode is RESET on that tick.
+    Reasons: docs/decisions.md E6, E9.
     """
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
@@ -176,14 +164,17 @@ class SkillSupervisor(LeafSystem):
             self.DeclareStateOutputPort(name, index)
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
 
-    def _flag(self, context, name):
+    def _value(self, context, name):
         return self._inputs[name].Eval(context)[0]
+
+    def _on(self, context, name):
+        return self._inputs[name].Eval(context)[0] == _ON
 
     def _update(self, context, state):
         ph = context.get_abstract_state(self._phase).get_value()
         if ph.handover:
             new = ph._replace(handover=False, source=ph.pending_source, rewind=ph.pending_rewind)
-            if ph.mode not in TERMINAL_MODES and self._flag(context, "abort") > 0.5:
+            if ph.mode not in TERMINAL_MODES and self._on(context, "abort"):
                 new = self._enter(ph, context.get_time(), SkillMode.SAFE_HOLD, EndReason.WRENCH_LIMIT)
         elif ph.mode in TERMINAL_MODES:
             return
@@ -209,7 +200,7 @@ class SkillSupervisor(LeafSystem):
 
     def _next(self, ph, context, t):
         """The next Phase, or None to stay."""
-        if self._flag(context, "abort") > 0.5:
+        if self._on(context, "abort"):
             return self._enter(ph, t, SkillMode.SAFE_HOLD, EndReason.WRENCH_LIMIT)
         if t >= self._config.timeout_s:
             return self._enter(ph, t, SkillMode.TIMEOUT, EndReason.TIMEOUT)
@@ -221,10 +212,10 @@ class SkillSupervisor(LeafSystem):
         if mode == SkillMode.FREE_SPACE:
             return self._free_space(ph, context, t)
         if mode == SkillMode.SPIRAL_SEARCH:
-            status = self._flag(context, "spiral_status")
-            if status > 0.5:
+            status = self._value(context, "spiral_status")
+            if status == _FOUND:
                 return self._enter(ph, t, SkillMode.PRIMITIVE, index=0)
-            if status < -0.5:
+            if status == _EXHAUSTED:
                 return self._enter(ph, t, SkillMode.DONE, EndReason.SEARCH_FAILED)
             return None
         if mode == SkillMode.PRIMITIVE:
@@ -243,16 +234,16 @@ class SkillSupervisor(LeafSystem):
             if not self._has_dmp:
                 return self._enter(ph, t, SkillMode.DONE, EndReason.COMPLETED)
             return self._enter(ph, t, SkillMode.REVERSE_DMP)
-        if mode == SkillMode.REVERSE_DMP and self._flag(context, "dmp_done") > 0.5:
+        if mode == SkillMode.REVERSE_DMP and self._on(context, "dmp_done"):
             return self._enter(ph, t, SkillMode.DONE, EndReason.COMPLETED)
         return None
 
     def _free_space(self, ph, context, t):
-        if self._flag(context, "contact") > 0.5:
+        if self._on(context, "contact"):
             if self._align:
                 return self._enter(ph, t, SkillMode.SPIRAL_SEARCH)
             return self._enter(ph, t, SkillMode.PRIMITIVE, index=0)
-        if self._flag(context, "dmp_done") > 0.5:
+        if self._on(context, "dmp_done"):
             if math.isnan(ph.mark):
                 return ph._replace(mark=t)
             if t - ph.mark >= self._config.no_contact_grace_s:
@@ -261,11 +252,11 @@ class SkillSupervisor(LeafSystem):
 
     def _primitive(self, ph, context, t):
         rg = self._regrasp
-        if rg.enabled and abs(self._flag(context, "rotation")) >= rg.trigger_rotation_rad:
+        if rg.enabled and abs(self._value(context, "rotation")) >= rg.trigger_rotation_rad:
             return self._enter(ph, t, SkillMode.REGRASP_OPEN)
         last = ph.index == self._n - 1
-        stalled = self._flag(context, "progress_done") > 0.5
-        if not self._forward and self._flag(context, "released") > 0.5:
+        stalled = self._on(context, "progress_done")
+        if not self._forward and self._on(context, "released"):
             if last:
                 return self._enter(ph, t, SkillMode.RELEASED)
             return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
@@ -280,4 +271,4 @@ class SkillSupervisor(LeafSystem):
 
     def _blocked_early(self, ph, context):
         return (self._forward and self._early_stall is not None and ph.index == 0
-                and not ph.searched and self._flag(context, "theta_measured") < self._early_stall)
+                and not ph.searched and self._value(context, "theta_measured") < self._early_stall)

@@ -1,6 +1,7 @@
 """SpiralSearch: re-align the approach axis, then a sampled spiral until the peg drops in."""
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -8,9 +9,11 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import SpiralSearchConfig
-from screwlfd_drake.systems._pose import make_pose, pose_to_vector, rotvec_matrix
+from screwlfd_drake.systems._pose import make_pose, pose_to_vector, rotvec_matrix, vector_to_matrices
+from screwlfd_drake.systems.modes import Flag, SpiralStatus
 
-SEARCHING, FOUND, EXHAUSTED = 0.0, 1.0, -1.0
+_ON, _OFF = float(Flag.ON), float(Flag.OFF)
+_SEARCHING = float(SpiralStatus.SEARCHING)
 
 
 def alignment_rotation(R_WE, insertion_direction_W, approach_axis_E=(0.0, 0.0, 1.0)):
@@ -41,6 +44,68 @@ def realign_approach_axis(R_WE, insertion_direction_W, approach_axis_E=(0.0, 0.0
     return rotvec_matrix(alignment_rotation(R_WE, insertion_direction_W, approach_axis_E)) @ np.asarray(R_WE)
 
 
+class _Progress(NamedTuple):
+    """Where the search is; one discrete-state vector in this field order."""
+
+    running: bool = False     # started; cleared when enable drops, so its rise restarts
+    ticks: int = 0            # ticks since the start, the alignment included
+    placed: int = 0           # spiral points placed
+    stable: int = 0           # consecutive samples with the push low
+    armed: bool = False       # from now on a push below the termination force is low
+
+    @classmethod
+    def read(cls, context, index):
+        running, ticks, placed, stable, armed = context.get_discrete_state(index).get_value().tolist()
+        return cls(bool(running), int(ticks), int(placed), int(stable), bool(armed))
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+
+
+class _Frame(NamedTuple):
+    """The search frame S: orientation R_WS = exp(f turn_W) R_W0 at alignment fraction f, origin p_W0."""
+
+    R_W0: np.ndarray          # 3x3, the start orientation
+    p_W0: np.ndarray          # the start position
+    turn_W: np.ndarray        # rotation vector of the whole alignment, in W
+    R_WS: np.ndarray          # 3x3, the orientation so far
+
+    @classmethod
+    def start(cls, X_W0, turn_W):
+        R_W0 = X_W0.rotation().matrix()
+        return cls(R_W0, X_W0.translation(), turn_W, R_W0)
+
+    def aligned(self, fraction):
+        """This frame with `fraction` (0 to 1) of the turn applied."""
+        return self._replace(R_WS=rotvec_matrix(self.turn_W * fraction) @ self.R_W0)
+
+    @classmethod
+    def read(cls, context, index):
+        v = context.get_discrete_state(index).get_value()
+        return cls(v[:9].reshape(3, 3), v[9:12], v[12:15], v[15:].reshape(3, 3))
+
+    def vector(self):
+        return np.concatenate([self.R_W0.ravel(), self.p_W0, self.turn_W, self.R_WS.ravel()])
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(self.vector())
+
+
+class _Axis(NamedTuple):
+    """The aligned approach axis z_S in W and the measured tool's position along it when aligned."""
+
+    z_S: np.ndarray
+    depth0: float
+
+    @classmethod
+    def read(cls, context, index):
+        v = context.get_discrete_state(index).get_value()
+        return cls(v[:3], v[3])
+
+    def write(self, state, index):
+        state.get_mutable_vector(index).SetFromVector(np.append(self.z_S, self.depth0))
+
+
 class SpiralSearch(LeafSystem):
     """Aligns the tool's z axis with the insertion direction, then searches in a spiral.
 
@@ -59,56 +124,33 @@ class SpiralSearch(LeafSystem):
     @endsystem
 
     - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
-      applies to the tool, in the EE frame E about E's origin.
-    - X_WE_start: RigidTransform, latched on the first enabled tick (no
+      applies to the tool, in the EE frame E about E's origin; push = -fz.
+    - X_WE_start: RigidTransform X_W0, latched on the first enabled tick (no
       feedthrough).
-    - X_WE_measured: RigidTransform, the measured EE pose (how far the tool
-      has advanced along the approach axis; no feedthrough).
-    - enable: 1-vector; the search runs while it is 1 and restarts on the
-      next rising edge.
-    - X_WE_desired: the start pose with its z axis turned onto the insertion
-      direction (linearly in angle over align_duration_s), then moved by
-      offset_S in that aligned frame S.
+    - X_WE_measured: RigidTransform, the measured EE pose (no feedthrough).
+    - enable: a `Flag`; the search runs while ON and restarts on its next rise.
+    - X_WE_desired: X_WS moved by offset_S in S; once found, the measured
+      pose of the tick it was found on.
     - offset_S: 3-vector [x, y, depth] in S: the spiral point in the plane
-      orthogonal to the approach axis, and the pressing depth along it.
-    - status: 0 searching, 1 found, -1 the spiral passed max_radius_m.
-    - done: 1 once found.
+      orthogonal to the approach axis z_S, and the pressing depth along it.
+    - status: a `SpiralStatus` (SEARCHING, FOUND, EXHAUSTED).
+    - done: a `Flag`, ON once found.
 
-    After the alignment the spiral point is resampled at rate_hz: sample k
-    at search time t_k = k / rate_hz lies at radius radial_rate t_k and
-    angle angular_rate t_k. Meanwhile `depth` is an integral force loop that
-    keeps the axial push (-fz) at press_force_N. Once the push has reached
-    press_force_N, or the measured tool has advanced drop_travel_m
-    along the axis since the alignment (no surface holds it: the peg is
-    going in, as when the hole was found before the search began), a push
-    below the termination force is a drop (before either, the press is still
-    building up and it says nothing; armed at the termination force
-    itself, the admittance's own yield against the held depth settled the
-    push 0.15 N below it, a drop on a rim it never left): the peg has
-    started to drop in, so the depth
-    holds on every tick the push stays below (pressing on would carry the
-    peg into the hole at the loop's speed cap, which is the primitive's
-    job), and the spiral stops at the next sample; the next samples check
-    it, found once termination_stable_samples consecutive samples are below.
-    A push back above the termination force resumes the press, and at a
-    sample the spiral where it stopped.
-    Once found, X_WE_desired is the measured pose of that tick: the press
-    ends there, and the first primitive, which latches this pose as its
-    start, starts from the current pose (the paper) instead of a desired
-    pose held pressed into the surface (a cell set straight into its bed
-    was pressed 4 mm into the floor, and the slide that followed dragged it
-    with the press on until the friction stalled it).
-    `insertion_direction_W` None keeps the start orientation.
-
-    `entrance_point_W`, when given, is where the first primitive starts in
-    the demonstration (for a first primitive that is no insertion along the
-    approach axis, such as a slide after setting an object down, there is
-    no hole to drop into; what the search looks for is the depth the
-    primitive started at). A measured tool within drop_travel_m of that
-    depth along the approach axis counts as a drop, with or without a
-    push: an object set down straight where the demonstration set it needs
-    no search (pressing it on against the floor, no drop could come), and
-    one set down on a rim above finds it when it falls off.
+    Phases, one per tick while SEARCHING:
+    - align (the first align_duration_s): R_WS = exp(f r) R_W0 with f rising
+      linearly from 0 to 1, r the smallest turn of the tool's z onto
+      `insertion_direction_W` (none for None); p_WS = p_W0.
+    - press (every tick after): unless the push is low,
+      depth += clamp(press_gain (press_force_N - push), +-press_max_speed) dt.
+      The push is low when armed and below termination_force_N, or when the
+      tool is within drop_travel_m of the depth of `entrance_point_W` along
+      z_S. Armed: the push has reached press_force_N, or the tool has
+      advanced drop_travel_m along z_S since the alignment.
+    - sample (every 1 / rate_hz): termination_stable_samples consecutive
+      low samples: FOUND. A sample that is not low places spiral point k at
+      t_k = k / rate_hz: radius radial_rate t_k, angle angular_rate t_k;
+      a radius past max_radius_m: EXHAUSTED.
+    Reasons for each rule: docs/decisions.md E3-E6.
     """
 
     def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3,
@@ -124,103 +166,110 @@ class SpiralSearch(LeafSystem):
         self._start = self.DeclareAbstractInputPort("X_WE_start", AbstractValue.Make(RigidTransform()))
         self._measured = self.DeclareAbstractInputPort("X_WE_measured", AbstractValue.Make(RigidTransform()))
         self._enable = self.DeclareVectorInputPort("enable", 1)
-        # [running, ticks since start, spiral samples placed, stable samples,
-        #  armed (the push has reached press_force_N or the tool has
-        #  advanced drop_travel_m: a low push is a drop from then on)]
-        self._clock = self.DeclareDiscreteState(5)
-        # [approach axis z_S in W (3), measured position along it at the end of the alignment]
+        self._progress = self.DeclareDiscreteState(np.array(_Progress(), float))
+        self._frame = self.DeclareDiscreteState(_Frame.start(RigidTransform(), np.zeros(3)).vector())
         self._axis = self.DeclareDiscreteState(4)
-        # [R0 row-major (9), p0 (3), alignment rotation vector (3), alignment fraction]
-        self._frame = self.DeclareDiscreteState(np.concatenate([pose_to_vector(RigidTransform()), np.zeros(4)]))
         self._offset = self.DeclareDiscreteState(3)
-        self._status = self.DeclareDiscreteState(1)
-        self._done = self.DeclareDiscreteState(1)
-        # The measured pose latched when found, R row-major (9), p (3).
+        self._status = self.DeclareDiscreteState([_SEARCHING])
+        self._done = self.DeclareDiscreteState([_OFF])
         self._found = self.DeclareDiscreteState(pose_to_vector(RigidTransform()))
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_pose,
-            {self.discrete_state_ticket(self._frame), self.discrete_state_ticket(self._offset),
-             self.discrete_state_ticket(self._done), self.discrete_state_ticket(self._found)})
+            {self.discrete_state_ticket(i) for i in (self._frame, self._offset, self._done, self._found)})
         self.DeclareStateOutputPort("offset_S", self._offset)
         self.DeclareStateOutputPort("status", self._status)
         self.DeclareStateOutputPort("done", self._done)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        running, ticks, placed, stable, armed = context.get_discrete_state(self._clock).get_value()
-        if self._enable.Eval(context)[0] < 0.5:
-            if running:
-                state.get_mutable_vector(self._clock).SetAtIndex(0, 0.0)
+        progress = _Progress.read(context, self._progress)
+        if self._enable.Eval(context)[0] != _ON:
+            if progress.running:
+                progress._replace(running=False).write(state, self._progress)
             return
-        if not running:
+        if not progress.running:
             self._begin(context, state)
             return
-        if context.get_discrete_state(self._status).GetAtIndex(0) != SEARCHING:
+        if context.get_discrete_state(self._status).GetAtIndex(0) != _SEARCHING:
             return
-        ticks += 1
+        ticks = progress.ticks + 1
         if ticks <= self._align_ticks:
-            state.get_mutable_vector(self._frame).SetAtIndex(15, ticks / self._align_ticks)
-            state.get_mutable_vector(self._clock).SetAtIndex(1, ticks)
-            if ticks == self._align_ticks:
-                f = context.get_discrete_state(self._frame).get_value()
-                z_S = (rotvec_matrix(f[12:15]) @ f[:9].reshape(3, 3))[:, 2]
-                state.get_mutable_vector(self._axis).SetFromVector(
-                    np.concatenate([z_S, [z_S @ self._measured.Eval(context).translation()]]))
+            self._align(context, state, ticks)
+            progress._replace(ticks=ticks).write(state, self._progress)
             return
-        c = self._c
         x, y, depth = context.get_discrete_state(self._offset).get_value()
+        low, armed, depth = self._press(context, progress.armed, depth)
+        placed, stable = progress.placed, progress.stable
+        if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
+            x, y, placed, stable = self._sample(context, state, low, placed, stable, x, y)
+        state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
+        _Progress(True, ticks, placed, stable, armed).write(state, self._progress)
+
+    def _begin(self, context, state):
+        X = self._start.Eval(context)
+        R = X.rotation().matrix()
+        turn = np.zeros(3) if self._direction is None else alignment_rotation(R, self._direction)
+        frame = _Frame.start(X, turn).aligned(0.0)
+        frame.write(state, self._frame)
+        # depth0 is measured when the alignment ends.
+        _Axis(frame.aligned(1.0).R_WS[:, 2], math.nan).write(state, self._axis)
+        _Progress(running=True).write(state, self._progress)
+        state.get_mutable_vector(self._offset).SetZero()
+        state.get_mutable_vector(self._status).SetAtIndex(0, _SEARCHING)
+        state.get_mutable_vector(self._done).SetAtIndex(0, _OFF)
+
+    def _align(self, context, state, ticks):
+        """The turn grows linearly with the ticks; at its end the axial depth is taken."""
+        _Frame.read(context, self._frame).aligned(ticks / self._align_ticks).write(state, self._frame)
+        if ticks == self._align_ticks:
+            axis = _Axis.read(context, self._axis)
+            axis._replace(depth0=axis.z_S @ self._measured.Eval(context).translation()).write(
+                state, self._axis)
+
+    def _press(self, context, armed, depth):
+        """(low, armed, depth): the drop test, then the integral force loop on the depth."""
+        c = self._c
         push = -self._wrench.Eval(context)[5]
         if not armed:
-            axis = context.get_discrete_state(self._axis).get_value()
-            advance = axis[:3] @ self._measured.Eval(context).translation() - axis[3]
-            armed = float(push >= c.press_force_N or advance >= c.drop_travel_m)
+            axis = _Axis.read(context, self._axis)
+            advance = axis.z_S @ self._measured.Eval(context).translation() - axis.depth0
+            armed = push >= c.press_force_N or advance >= c.drop_travel_m
         low = armed and push < c.termination_force_N or self._at_entrance_depth(context)
         if not low:
             rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
                        c.press_max_speed_m_s)
             depth += rate * self._dt
-        if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
-            stable = stable + 1 if low else 0
-            if stable >= c.termination_stable_samples:
-                state.get_mutable_vector(self._status).SetAtIndex(0, FOUND)
-                state.get_mutable_vector(self._done).SetAtIndex(0, 1.0)
-                state.get_mutable_vector(self._found).SetFromVector(
-                    pose_to_vector(self._measured.Eval(context)))
-            elif stable == 0:
-                t_k = placed / c.rate_hz
-                radius = c.radial_rate_m_s * t_k
-                if radius > c.max_radius_m:
-                    state.get_mutable_vector(self._status).SetAtIndex(0, EXHAUSTED)
-                else:
-                    angle = c.angular_rate_rad_s * t_k
-                    x, y = radius * math.cos(angle), radius * math.sin(angle)
-                    placed += 1
-        state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, ticks, placed, stable, armed])
+        return low, armed, depth
+
+    def _sample(self, context, state, low, placed, stable, x, y):
+        """(x, y, placed, stable) after a sample: found, exhausted, or the next spiral point."""
+        c = self._c
+        stable = stable + 1 if low else 0
+        if stable >= c.termination_stable_samples:
+            state.get_mutable_vector(self._status).SetAtIndex(0, float(SpiralStatus.FOUND))
+            state.get_mutable_vector(self._done).SetAtIndex(0, _ON)
+            state.get_mutable_vector(self._found).SetFromVector(pose_to_vector(self._measured.Eval(context)))
+        elif stable == 0:
+            t_k = placed / c.rate_hz
+            radius = c.radial_rate_m_s * t_k
+            if radius > c.max_radius_m:
+                state.get_mutable_vector(self._status).SetAtIndex(0, float(SpiralStatus.EXHAUSTED))
+            else:
+                angle = c.angular_rate_rad_s * t_k
+                x, y = radius * math.cos(angle), radius * math.sin(angle)
+                placed += 1
+        return x, y, placed, stable
 
     def _at_entrance_depth(self, context):
         if self._entrance is None:
             return False
-        z_S = context.get_discrete_state(self._axis).get_value()[:3]
+        z_S = _Axis.read(context, self._axis).z_S
         return z_S @ (self._measured.Eval(context).translation() - self._entrance) >= -self._c.drop_travel_m
 
-    def _begin(self, context, state):
-        X = self._start.Eval(context)
-        R = X.rotation().matrix()
-        rotvec = np.zeros(3) if self._direction is None else alignment_rotation(R, self._direction)
-        state.get_mutable_vector(self._frame).SetFromVector(
-            np.concatenate([pose_to_vector(X), rotvec, [0.0]]))
-        state.get_mutable_vector(self._clock).SetFromVector([1.0, 0.0, 0.0, 0.0, 0.0])
-        state.get_mutable_vector(self._offset).SetZero()
-        state.get_mutable_vector(self._status).SetAtIndex(0, SEARCHING)
-        state.get_mutable_vector(self._done).SetAtIndex(0, 0.0)
-
     def _calc_pose(self, context, output):
-        if context.get_discrete_state(self._done).GetAtIndex(0) > 0.5:
-            found = context.get_discrete_state(self._found).get_value()
-            output.set_value(make_pose(found[:9].reshape(3, 3), found[9:12]))
+        if context.get_discrete_state(self._done).GetAtIndex(0) == _ON:
+            output.set_value(make_pose(*vector_to_matrices(context.get_discrete_state(self._found).get_value())))
             return
-        f = context.get_discrete_state(self._frame).get_value()
+        frame = _Frame.read(context, self._frame)
         offset = context.get_discrete_state(self._offset).get_value()
-        R_WS = rotvec_matrix(f[12:15] * f[15]) @ f[:9].reshape(3, 3)
-        output.set_value(make_pose(R_WS, f[9:12] + R_WS @ offset))
+        output.set_value(make_pose(frame.R_WS, frame.p_W0 + frame.R_WS @ offset))

@@ -5,7 +5,10 @@ import math
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import WrenchLimits
-from screwlfd_drake.systems.modes import LimitReason
+from screwlfd_drake.systems.modes import Flag, LimitReason
+
+_ON = float(Flag.ON)
+_REASONS = (LimitReason.FORCE, LimitReason.TORQUE, LimitReason.TZ)  # the order of the limits
 
 
 class WrenchSafety(LeafSystem):
@@ -22,7 +25,7 @@ class WrenchSafety(LeafSystem):
 
     - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
       applies to the tool, in the EE frame E about E's origin.
-    - abort: 1-vector, 1.0 from the tick a limit tripped on, latched.
+    - abort: a `Flag`, ON from the tick a limit tripped on, latched.
     - reason: 1-vector, a `LimitReason` code (0 while no limit tripped).
 
     The three limits, read on the EE frame whose z axis is the tool axis:
@@ -40,13 +43,13 @@ class WrenchSafety(LeafSystem):
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._abort = self.DeclareDiscreteState(1)
         self._reason = self.DeclareDiscreteState(1)
-        self._counts = self.DeclareDiscreteState(3)
+        self._counts = self.DeclareDiscreteState(3)  # consecutive ticks above each limit, in _REASONS order
         self.DeclareStateOutputPort("abort", self._abort)
         self.DeclareStateOutputPort("reason", self._reason)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        if context.get_discrete_state(self._abort).GetAtIndex(0) > 0.5:
+        if context.get_discrete_state(self._abort).GetAtIndex(0) == _ON:
             return
         tx, ty, tz, fx, fy, fz = self._wrench.Eval(context)
         values = (math.sqrt(fx * fx + fy * fy + fz * fz), math.sqrt(tx * tx + ty * ty), abs(tz))
@@ -55,8 +58,8 @@ class WrenchSafety(LeafSystem):
         if not any(new_counts) and not counts.any():
             return  # the usual tick: nothing above a limit, nothing to write
         state.get_mutable_vector(self._counts).SetFromVector(new_counts)
-        for reason, count in zip((LimitReason.FORCE, LimitReason.TORQUE, LimitReason.TZ), new_counts):
+        for reason, count in zip(_REASONS, new_counts):
             if count >= self._ticks:
-                state.get_mutable_vector(self._abort).SetAtIndex(0, 1.0)
+                state.get_mutable_vector(self._abort).SetAtIndex(0, _ON)
                 state.get_mutable_vector(self._reason).SetAtIndex(0, float(reason))
                 return

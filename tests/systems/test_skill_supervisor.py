@@ -3,7 +3,7 @@ import math
 import pytest
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
-from screwlfd_drake.systems.modes import AdmittanceMode, EndReason, PoseSource, SkillMode
+from screwlfd_drake.systems.modes import AdmittanceMode, EndReason, PoseSource, SkillMode, SpiralStatus
 from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
 from tests.systems.helpers import advance_ticks, simulator_for, value
 
@@ -76,7 +76,7 @@ def test_blocked_approach_runs_the_spiral_search_first():
     h.tick(2)
     assert h.out("pose_source") == PoseSource.SPIRAL
     assert h.out("admittance_mode") == AdmittanceMode.ACTIVE  # the search keeps its press
-    h.pulse("spiral_status", 1.0)
+    h.pulse("spiral_status", SpiralStatus.FOUND)
     assert h.mode() == SkillMode.PRIMITIVE
     # The primitive starts from the current pose: the press's correction restarts at zero.
     assert h.out("admittance_mode") == AdmittanceMode.RESET
@@ -89,7 +89,7 @@ def test_exhausted_spiral_ends_the_skill():
     h.tick(3)
     h.pulse("contact")
     h.tick(2)
-    h.pulse("spiral_status", -1.0)
+    h.pulse("spiral_status", SpiralStatus.EXHAUSTED)
     assert h.mode() == SkillMode.DONE
     assert h.out("end_reason") == EndReason.SEARCH_FAILED
 
@@ -217,7 +217,7 @@ def test_early_stall_of_the_first_primitive_runs_one_spiral_search():
     h.pulse("progress_done")
     assert h.mode() == SkillMode.SPIRAL_SEARCH
     h.tick(2)
-    h.pulse("spiral_status", 1.0)
+    h.pulse("spiral_status", SpiralStatus.FOUND)
     assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 0)
     h.tick(2)
     h.pulse("progress_done")  # stalls early again: searched once, so it ends

@@ -5,8 +5,8 @@ import pytest
 from pydrake.math import RollPitchYaw, RotationMatrix
 
 from screwlfd_drake.controller.config import SpiralSearchConfig
-from screwlfd_drake.systems.spiral_search import (
-    EXHAUSTED, FOUND, SEARCHING, SpiralSearch, realign_approach_axis)
+from screwlfd_drake.systems.modes import SpiralStatus
+from screwlfd_drake.systems.spiral_search import SpiralSearch, realign_approach_axis
 from tests.systems.helpers import advance_ticks, pose, simulator_for, value, wrench
 
 CONFIG = SpiralSearchConfig()
@@ -67,7 +67,7 @@ def test_alignment_ramps_then_spiral_points_follow_the_sampled_spiral():
     assert offset[2] == pytest.approx(0.0, abs=1e-12)  # the push is at its target
     p = desired(system, context).translation()
     assert np.allclose(p, START.translation() + R_WS @ offset)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
 
 
 def test_depth_loop_pushes_in_when_the_push_is_too_small():
@@ -84,9 +84,9 @@ def test_found_after_five_stable_samples_below_the_termination_force_once_pushed
     placed = value(system, context, "offset_S")[:2].copy()
     # The drop is seen at samples 0.5, 1.0, ..., 2.5 s; the fifth ends the search.
     advance_ticks(simulator, 2499)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     advance_ticks(simulator, 1)
-    assert value(system, context, "status") == FOUND
+    assert value(system, context, "status") == SpiralStatus.FOUND
     assert value(system, context, "done") == 1.0
     assert np.array_equal(value(system, context, "offset_S")[:2], placed)  # stopped there
 
@@ -96,7 +96,7 @@ def test_a_push_still_building_up_is_not_a_drop():
     # the surface yet): the spiral goes on instead of reporting found.
     system, simulator, context = make(push_N=CONFIG.termination_force_N - 0.5)
     advance_ticks(simulator, 1000 + 5000)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     assert np.linalg.norm(value(system, context, "offset_S")[:2]) > 0
 
 
@@ -104,9 +104,9 @@ def test_exhausted_beyond_max_radius():
     small = SpiralSearchConfig(max_radius_m=0.0002)  # reached at search time 1.6 s
     system, simulator, context = make(push_N=small.press_force_N, config=small)
     advance_ticks(simulator, 1000 + 1600)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     advance_ticks(simulator, 500)
-    assert value(system, context, "status") == EXHAUSTED
+    assert value(system, context, "status") == SpiralStatus.EXHAUSTED
     assert value(system, context, "done") == 0.0
 
 
@@ -122,7 +122,7 @@ def test_depth_holds_while_the_push_has_dropped_and_resumes_when_it_is_back():
     advance_ticks(simulator, 100)
     rate = CONFIG.press_gain_m_per_Ns * (CONFIG.press_force_N - back)
     assert value(system, context, "offset_S")[2] == pytest.approx(held + rate * 0.1, rel=1e-9)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
 
 
 def test_a_tool_going_in_without_a_push_is_a_drop():
@@ -131,7 +131,7 @@ def test_a_tool_going_in_without_a_push_is_a_drop():
     # drop_travel_m the depth holds and the samples count the drop.
     system, simulator, context = make(push_N=0.3)
     advance_ticks(simulator, 1000 + 400)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     deeper = value(system, context, "offset_S")[2]
     assert deeper > 0  # pressing on: nothing says the peg is in yet
     going_in = pose(p=START.translation() + 1.01 * CONFIG.drop_travel_m * DOWN)
@@ -141,10 +141,10 @@ def test_a_tool_going_in_without_a_push_is_a_drop():
     held = value(system, context, "offset_S")[2]
     # Samples at search times 0.5, ..., 2.5 s count it; the fifth is found.
     advance_ticks(simulator, 2499 - 400)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     assert value(system, context, "offset_S")[2] == held
     advance_ticks(simulator, 1)
-    assert value(system, context, "status") == FOUND
+    assert value(system, context, "status") == SpiralStatus.FOUND
     assert value(system, context, "offset_S")[2] == held
 
 
@@ -157,7 +157,7 @@ def test_once_found_the_desired_pose_is_the_measured_one_without_the_press():
     below.set_rotation(START.rotation())
     system.GetInputPort("X_WE_measured").FixValue(context, below)
     advance_ticks(simulator, 3000)
-    assert value(system, context, "status") == FOUND
+    assert value(system, context, "status") == SpiralStatus.FOUND
     assert value(system, context, "offset_S")[2] > 0  # the press was on until then
     X = desired(system, context)
     assert np.allclose(X.GetAsMatrix4(), below.GetAsMatrix4())
@@ -170,7 +170,7 @@ def test_once_found_the_desired_pose_is_the_measured_one_without_the_press():
     advance_ticks(simulator, 1)
     system.GetInputPort("enable").FixValue(context, [1])
     advance_ticks(simulator, 1)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     assert np.allclose(desired(system, context).GetAsMatrix4(), START.GetAsMatrix4())
 
 
@@ -182,7 +182,7 @@ def test_a_tool_standing_at_the_demonstrated_entrance_depth_needs_no_search(belo
     entrance = START.translation() + below_m * DOWN
     system, simulator, context = make(push_N=CONFIG.press_force_N + 1.0, entrance_point_W=entrance)
     advance_ticks(simulator, 1000 + 2500)
-    assert value(system, context, "status") == FOUND
+    assert value(system, context, "status") == SpiralStatus.FOUND
     assert value(system, context, "offset_S") == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
 
 
@@ -192,7 +192,7 @@ def test_a_tool_held_above_the_demonstrated_entrance_depth_searches_on():
     entrance = START.translation() + 1.1 * CONFIG.drop_travel_m * DOWN
     system, simulator, context = make(push_N=CONFIG.press_force_N, entrance_point_W=entrance)
     advance_ticks(simulator, 1000 + 5000)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     assert np.linalg.norm(value(system, context, "offset_S")[:2]) > 0
 
 
@@ -204,5 +204,5 @@ def test_a_push_that_settles_just_below_the_termination_force_is_no_drop():
     advance_ticks(simulator, 1000 + 1)
     system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -(CONFIG.termination_force_N - 0.15))))
     advance_ticks(simulator, 5000)
-    assert value(system, context, "status") == SEARCHING
+    assert value(system, context, "status") == SpiralStatus.SEARCHING
     assert value(system, context, "offset_S")[2] > 0  # pressing on towards the full press
