@@ -118,6 +118,9 @@ def run(args):
         print(json.dumps(summary))
     else:
         print(f"{e.task} {e.direction}: {result.summary()}")
+        if "ft_tare" in result.log:
+            f = result.log["ft_tare"][3:]
+            print(f"  F/T tared at the start: [{', '.join(f'{x:.3f}' for x in f)}] N removed")
         if result.fault:
             print(f"  station fault: {result.fault}; the arm was held")
         for name, path in (("replay", html), ("plot", plot), ("log", log)):
