@@ -36,13 +36,17 @@ def hat(w):
 
 
 def _exp_coeffs(theta):
-    """a = sin t / t, b = (1 - cos t) / t^2, c = (t - sin t) / t^3, batched."""
+    """a = sin t / t, b = (1 - cos t) / t^2, c = (t - sin t) / t^3, batched.
+
+    b is evaluated as 2 sin^2(t/2) / t^2: 1 - cos t cancels to a few digits
+    just above the series switch (relative error eps / t^2).
+    """
     t = np.asarray(theta, dtype=float)
     small = t < _SMALL_ANGLE
     ts = np.where(small, 1.0, t)  # avoids 0/0 in the branch not taken
     t2 = t * t
     a = np.where(small, 1 - t2 / 6 + t2 * t2 / 120, np.sin(ts) / ts)
-    b = np.where(small, 0.5 - t2 / 24 + t2 * t2 / 720, (1 - np.cos(ts)) / ts**2)
+    b = np.where(small, 0.5 - t2 / 24 + t2 * t2 / 720, 2 * (np.sin(ts / 2) / ts) ** 2)
     c = np.where(small, 1 / 6 - t2 / 120 + t2 * t2 / 5040, (ts - np.sin(ts)) / ts**3)
     return a, b, c
 

@@ -1,21 +1,26 @@
 """The issue's accuracy requirement, on synthetic demonstrations with known screws.
 
 At least 50 random sequences of 1 to 4 constant-screw motions (random axes,
-points and pitches; pure translations and pure rotations; human-like
-variable speed; dwells of 0.2 to 1 s; 0.1 mm / 0.1 deg tremor):
-boundary F1 at 0.2 s >= 0.95 over all sequences, and every fitted primitive
-within 1 deg (axis direction), 1 mm (axis line) and 0.2 mm/rad (pitch) of
-the true one. Primitives are compared where they live and act: in the EE
-frame at the motion's start (a constant screw has the same coordinates in
-every EE frame along its motion), so the tremor of one demonstrated pose
-does not enter the comparison.
+points and pitches; pure translations and pure rotations) as a person
+demonstrates them (`human_like_demonstration`): each motion starts smoothly
+from rest with a variable-speed, minimum-jerk-like profile after a dwell of
+0.1 to 0.4 s, under 0.1 mm / 0.1 deg tremor and white sensor noise; and
+the earlier set (`random_demonstration`: min-jerk under a time warp, dwells
+of 0.2 to 1 s). Boundary F1 at 0.2 s >= 0.95 over each set, and every
+fitted primitive within 1 deg (axis direction), 1 mm (axis line) and
+0.2 mm/rad (pitch) of the true one. Primitives are compared where they live
+and act: in the EE frame at the motion's start (a constant screw has the
+same coordinates in every EE frame along its motion), so the tremor of one
+demonstrated pose does not enter the comparison. And an insertion whose
+first second is 5-10x slower than the rest stays one segment (issue 10).
 """
 
 import numpy as np
 import pytest
 
 from screwlfd_drake.learning.skill import learn
-from screwlfd_drake.learning.synthetic import random_demonstration
+from screwlfd_drake.learning.synthetic import (human_like_demonstration, random_demonstration,
+                                               slow_start_insertion)
 from screwlfd_drake.evaluation.metrics import BoundaryMatch, score_segmentation
 
 import os
@@ -31,11 +36,14 @@ def overlap(a, b, c, d):
     return max(0, min(b, d) - max(a, c))
 
 
-@pytest.fixture(scope="module")
-def results():
+GENERATORS = {"human_like": human_like_demonstration, "min_jerk": random_demonstration}
+
+
+@pytest.fixture(scope="module", params=list(GENERATORS))
+def results(request):
     out = []
     for seed in range(NUM_SEQUENCES):
-        demo, truth = random_demonstration(seed)
+        demo, truth = GENERATORS[request.param](seed)
         skill, trace = learn(demo, return_trace=True)
         out.append((demo, truth, skill, trace))
     return out
@@ -77,3 +85,13 @@ def test_fitted_screws_match_the_true_ones(results):
     print(f"{n} motions; worst: axis {worst['axis_deg']:.3f} deg, line {worst['line_mm']:.3f} mm, "
           f"pitch {worst['pitch_mm_rad']:.3f} mm/rad")
     assert not failures, failures
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_an_insertion_with_a_slow_first_second_stays_one_segment(seed):
+    demo, truth = slow_start_insertion(seed)
+    skill, trace = learn(demo, return_trace=True)
+    assert len(trace.segments) == 1, trace.segments
+    prim = skill.primitives[0]
+    assert prim.kind == "translation"
+    assert np.degrees(np.arccos(np.clip(prim.s @ truth.motions[0].s, -1, 1))) < 1.0

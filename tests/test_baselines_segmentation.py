@@ -48,6 +48,61 @@ def test_kts_finds_the_changes_of_a_piecewise_constant_signal():
     assert kts.change_points(X, penalty=1e4, max_change_points=10) == [0]
 
 
+def reference_change_points(X, penalty, max_change_points):
+    """KTS by dynamic programming over the full variance table (the definition)."""
+    n = len(X)
+    V = kts.within_segment_variance(X)
+    D, back = V[0].copy(), []
+    best_cost, best_m = D[n], 0
+    for m in range(1, min(max_change_points, n - 1) + 1):
+        total = D[:, None] + V
+        arg = np.argmin(total, axis=0)
+        D = total[arg, np.arange(n + 1)]
+        back.append(arg)
+        cost = D[n] + penalty * m * (np.log(n / m) + 1.0)
+        if cost < best_cost:
+            best_cost, best_m = cost, m
+    starts, b = [], n
+    for m in range(best_m, 0, -1):
+        b = int(back[m - 1][b])
+        starts.append(b)
+    return [0] + starts[::-1]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_kts_through_ruptures_matches_the_dynamic_programming_definition(seed):
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 7))
+    X = np.concatenate([np.broadcast_to(rng.uniform(-1, 1, 4), (int(rng.integers(3, 30)), 4))
+                        for _ in range(k)])
+    X = X + rng.uniform(0.02, 0.5) * rng.standard_normal(X.shape)
+    for penalty in (0.1, 1.0, 3.0):
+        for m_max in (3, 30):
+            assert kts.change_points(X, penalty, m_max) == reference_change_points(X, penalty, m_max)
+
+
+def test_kts_at_4000_frames_is_fast_and_small():
+    import time
+    import tracemalloc
+
+    rng = np.random.default_rng(3)
+    # 80 s of 50 Hz frames, five motions (a long grasped interval).
+    X = np.concatenate([np.broadcast_to(rng.uniform(-1, 1, 6), (800, 6)) for _ in range(5)])
+    X = X + 0.05 * rng.standard_normal(X.shape)
+    kts.change_points(X[:50], 3.0, 30)  # import and warm-up
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    starts = kts.change_points(X, 3.0, 30)
+    seconds = time.perf_counter() - t0
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert starts == list(range(0, 4000, 800))
+    assert peak < 50e6
+    # About 0.1 s idle (the bench); the bound only catches an O(n^2)-memory
+    # search (15 s) on a loaded, shared machine.
+    assert seconds < 3.0
+
+
 def test_awe_needs_a_waypoint_at_a_corner_only():
     p = np.concatenate([line(30, [0, 0, 0], [0.03, 0, 0]),
                         line(30, [0.03, 0, 0], [0.03, 0.02, 0])[1:]])

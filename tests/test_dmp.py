@@ -84,3 +84,60 @@ def test_dict_round_trip_is_exact(free_space):
         s2 = back.step(s, 0.001)
         np.testing.assert_array_equal(dmp.step(s, 0.001), s2)
         s = s2
+
+
+def test_the_linear_model_of_the_fit_is_the_integration(free_space):
+    # The weights are fitted through e = e_free + L Phi W: it must be the
+    # rollout itself (position part), to rounding.
+    from screwlfd_drake.learning.dmp import _basis, _features, _linear_rollout
+
+    t, p, q, _ = free_space
+    dmp = CartesianDmp.learn(t, p, q)
+    n = len(t)
+    kappa = 1.0 / (n - 1)
+    _, Phi = _features(np.exp(-dmp.alpha_x * kappa * np.arange(n)),
+                       *_basis(dmp.n_basis, dmp.alpha_x))
+    free, forced = _linear_rollout(n, kappa, dmp.alpha_z, dmp.beta_z, p[0] - p[-1],
+                                   dmp.duration * dmp.v0, Phi)
+    _, P, _ = dmp.rollout(dt=dmp.duration / (n - 1))
+    np.testing.assert_allclose(free + forced @ dmp.weights_p + p[-1], P[:n], atol=1e-10)
+
+
+def test_converges_to_the_goal_after_T_without_wandering():
+    from screwlfd_drake.bench.learning import peg_free_space, smooth_synthetic
+
+    for (t, p, q), wander_m in ((smooth_synthetic(), 1e-4), (peg_free_space(), 2e-3)):
+        for n_basis in (30, 100):
+            from screwlfd_drake.learning.config import DmpConfig
+
+            dmp = CartesianDmp.learn(t, p, q, DmpConfig(n_basis=n_basis))
+            _, P, Q = dmp.rollout(dt=float(t[1] - t[0]), duration=3 * dmp.duration)
+            after = P[len(t):]
+            # The peg's free-space part ends moving (4 mm/s at contact): a
+            # little overshoot is its own; the weights must not add more.
+            assert np.linalg.norm(after - p[-1], axis=1).max() < wander_m
+            assert np.linalg.norm(P[-1] - p[-1]) < 1e-5
+            assert abs(abs(Q[-1] @ q[-1]) - 1) < 1e-9
+
+
+def test_as_accurate_as_movement_primitives_cartesian_dmp():
+    pytest.importorskip("movement_primitives")
+    from screwlfd_drake.bench.learning import _ours, _peer, smooth_synthetic
+
+    traj = smooth_synthetic()
+    ours, peer = _ours(*traj, 30, 1), _peer(*traj, 30, 1)
+    assert ours[2] <= peer[2] and ours[3] <= peer[3], (ours, peer)  # mm, deg RMS
+
+
+def test_one_step_is_a_few_microseconds(free_space):
+    import time
+
+    t, p, q, _ = free_space
+    dmp = CartesianDmp.learn(t, p, q)
+    s = dmp.initial_state()
+    t0 = time.perf_counter()
+    for _ in range(2000):
+        s = dmp.step(s, 0.001)
+    # About 10 us idle (the bench, against 155 us before); the margin is for
+    # a shared, loaded machine.
+    assert (time.perf_counter() - t0) / 2000 < 100e-6

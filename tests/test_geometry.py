@@ -158,3 +158,30 @@ def test_quaternion_helpers():
     ang_am = np.linalg.norm(g.quaternion_to_rotvec(g.quaternion_multiply(g.quaternion_conjugate(a), m)))
     ang_ab = np.linalg.norm(g.quaternion_to_rotvec(g.quaternion_multiply(g.quaternion_conjugate(a), b)))
     np.testing.assert_allclose(ang_am, ang_ab / 2, atol=1e-9)
+
+
+def _series_coeffs(t):
+    """(a, b, c) of the SE(3) exp by their Taylor series: exact to double for t < 1e-2."""
+    from math import factorial
+
+    def sum_from(k0):
+        return sum((-1) ** k * t ** (2 * k) / factorial(2 * k + k0) for k in range(8))
+
+    return sum_from(1), sum_from(2), sum_from(3)
+
+
+def test_se3_exp_is_accurate_just_above_the_series_switch():
+    # (1 - cos t) / t^2 loses about eps / t^2 relative just above t = 1e-4;
+    # the translation then erred by ~1e-12 m per metre of twist.
+    rng = np.random.default_rng(0)
+    worst = 0.0
+    for t in np.geomspace(1.0001e-4, 1e-2, 200):
+        s = rng.standard_normal(3)
+        w = t * s / np.linalg.norm(s)
+        v = rng.standard_normal(3)
+        R, p = g.exp_se3_matrix(np.concatenate([w, v]), 1.0)
+        a, b, c = _series_coeffs(t)
+        W = g.hat(w)
+        assert np.abs(R - (np.eye(3) + a * W + b * W @ W)).max() < 1e-15
+        worst = max(worst, np.abs(p - (np.eye(3) + b * W + c * W @ W) @ v).max() / np.linalg.norm(v))
+    assert worst < 1e-14

@@ -3,6 +3,7 @@ import pytest
 
 from screwlfd_drake import geometry as g
 from screwlfd_drake.learning.config import ScrewFitConfig
+from screwlfd_drake.learning.screw_fit_drake import fit_segment_variant
 from screwlfd_drake.learning.screw_fit import (Primitive, fit_segment, progress,
                                                uniform_progress_indices)
 
@@ -35,13 +36,13 @@ def test_progress_is_monotone_and_resampling_uniform():
     assert np.ptp(np.diff(prog[idx])) < 0.01  # near-uniform steps, not near-uniform time
 
 
-@pytest.mark.parametrize("variant", ["reduced", "full"])
+@pytest.mark.parametrize("variant", ["reduced", "reduced_drake", "full"])
 def test_noise_free_screw_is_recovered(variant):
     rng = np.random.default_rng(3)
     R0 = g.exp_so3(rng.standard_normal(3))
     s, q, h, th = np.array([0.3, -0.5, 0.8]), np.array([0.02, 0.01, -0.005]), -0.004, 1.3
     t, R, p = screw_motion(s, q, h, th, R0=R0, p0=np.array([0.4, 0.1, 0.3]))
-    prim, report = fit_segment(t, R, p, variant=variant)
+    prim, report = fit_segment_variant(t, R, p, variant=variant)
     s = s / np.linalg.norm(s)
     q = q - (q @ s) * s
     assert prim.kind == "screw" and report.success
@@ -50,7 +51,8 @@ def test_noise_free_screw_is_recovered(variant):
     np.testing.assert_allclose(prim.h, h, atol=1e-6)
     np.testing.assert_allclose(prim.theta_end, th, atol=1e-6)
     assert report.rms_rotation < 1e-6 and report.rms_translation < 1e-6
-    assert report.num_variables == (8 if variant == "reduced" else 7 + report.num_samples)
+    assert report.num_variables == {"reduced": 6, "reduced_drake": 8,
+                                    "full": 7 + report.num_samples}[variant]
 
 
 def test_noisy_screw_within_tolerances_and_huber_resists_outliers():
@@ -62,6 +64,45 @@ def test_noisy_screw_within_tolerances_and_huber_resists_outliers():
     assert np.degrees(np.arccos(prim.s @ s)) < 0.5
     assert np.linalg.norm(prim.q - q) < 5e-4
     assert abs(prim.h - h) < 2e-4
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("loss", ["huber", "l2"])
+def test_gauss_newton_reaches_the_mathematical_program_optimum(seed, loss):
+    # The fast reduced fit and the Drake reference solve the same problem:
+    # random screws, tremor-like noise and a glitch, default resampling.
+    rng = np.random.default_rng(seed)
+    s = rng.standard_normal(3)
+    q = 0.03 * rng.standard_normal(3)
+    h = rng.uniform(-0.01, 0.01)
+    th = rng.uniform(0.4, 2.5)
+    R0 = g.exp_so3(rng.standard_normal(3))
+    t, R, p = screw_motion(s, q, h, th, R0=R0, p0=rng.uniform(-0.5, 0.5, 3),
+                           noise=np.deg2rad(rng.uniform(0.01, 0.1)), seed=seed)
+    p[700:705] += 0.005
+    cfg = ScrewFitConfig(loss=loss)
+    fast, rep_fast = fit_segment_variant(t, R, p, cfg, variant="reduced")
+    ref, rep_ref = fit_segment_variant(t, R, p, cfg, variant="reduced_drake")
+    assert rep_fast.success and rep_ref.success
+    assert rep_fast.cost <= rep_ref.cost * (1 + 1e-9)
+    np.testing.assert_allclose(fast.s, ref.s, atol=1e-6)
+    np.testing.assert_allclose(fast.q, ref.q, atol=1e-6)   # m
+    np.testing.assert_allclose(fast.h, ref.h, atol=1e-7)   # m/rad
+    np.testing.assert_allclose(fast.theta_end, ref.theta_end, atol=1e-6)
+
+
+def test_residuals_through_quaternions_match_the_matrix_form():
+    from screwlfd_drake.learning.screw_fit import residuals, twist_residuals
+
+    rng = np.random.default_rng(0)
+    for scale in (1.0, 1e-5, 3.0):
+        V = rng.standard_normal((7, 6)) * np.array([scale] * 3 + [0.05] * 3)
+        th = np.linspace(-1.0, 1.0, 50)
+        R_rel = g.exp_so3(rng.standard_normal((50, 3)))
+        p_rel = 0.05 * rng.standard_normal((50, 3))
+        ref = residuals(V, np.broadcast_to(th, (7, 50)), R_rel[None], p_rel[None])
+        fast = twist_residuals(V, th, g.rotation_to_quaternion(R_rel), p_rel)
+        np.testing.assert_allclose(fast, ref, atol=1e-13)
 
 
 def test_rotation_beyond_pi_is_fitted():

@@ -180,3 +180,56 @@ def test_segment_demonstration_uses_whole_demo_indices_and_each_grasp():
     assert seg.segments[0] == (truth.contact_onset, mid - 200)
     (a, b) = seg.segments[1]
     assert b == truth.contact_end and mid + 200 < a and abs(a - truth.boundaries[1]) < 200
+
+
+# 8. boundaries at the motion onset ----------------------------------------------
+
+def smooth_onset(xi, peak, n, exponent=2.0):
+    """Per-step twists of a motion from rest: speed peak * (4 u (1 - u))^exponent."""
+    u = (np.arange(n) + 0.5) / n
+    return np.asarray(xi)[None] * (peak / RATE * (4 * u * (1 - u)) ** exponent)[:, None]
+
+
+def test_motion_onset_is_the_end_of_the_still_interval_or_the_speed_minimum():
+    def F_of(speed):
+        return df.Features(*[None] * 9, speed=np.asarray(speed, float))
+
+    still = [0.5, 0.2, 1.2, 0.3, 0.4, 0.6]          # a tremor burst above 1 inside the dwell
+    rise = [1.5, 2.0, 2.5, 4.0, 8.0]
+    F = F_of([9.0, 5.0, 2.0] + still + rise)
+    assert df.motion_onset(F, 0, len(F.speed), 2) == 3 + len(still)
+    # No still step: a slowdown between two motions, the boundary at its minimum.
+    F = F_of([9.0, 5.0, 2.5, 1.8, 2.2, 4.0, 8.0])
+    assert df.motion_onset(F, 0, 7, 2) == 3
+
+
+def test_boundary_at_the_end_of_the_dwell_before_a_smooth_onset():
+    # A translation, a 0.2 s dwell, then a rotation starting smoothly from
+    # rest (min-jerk-like speed): the boundary is where the dwell ends, the
+    # first step above the negligible-motion threshold (60 ms in).
+    xi = np.concatenate([smooth_onset(TRANS, 0.03, 1200), np.zeros((200, 6)),
+                         smooth_onset(ROT, np.deg2rad(40), 1500)])
+    F = features(xi)
+    segs = sg.segment_features(F, CFG, RATE)
+    dwell_end = 1400 + int(np.argmax(F.speed[1400:] > 1.0))
+    assert len(segs) == 2 and abs(segs[1][0] - dwell_end) <= 2, (segs, dwell_end)
+
+
+def test_boundary_at_the_speed_minimum_without_a_dwell():
+    # A translation slowing to rest and a screw starting at once: the new
+    # direction takes over 150 ms after the junction; the boundary is at the
+    # slowdown (within its still steps' end, 38 ms).
+    xi = np.concatenate([smooth_onset(TRANS, 0.03, 1350),
+                         smooth_onset([0, 1.0, 0, 0.3, 0, 0], np.deg2rad(20), 1500)])
+    segs = sg.segment_features(features(xi), CFG, RATE)
+    assert len(segs) == 2 and abs(segs[1][0] - 1350) < 50, segs
+
+
+def test_a_tremor_burst_in_a_dwell_does_not_pull_the_boundary():
+    rng = np.random.default_rng(0)
+    dwell = np.zeros((600, 6))
+    dwell[100:108, 3:] = 1.5e-3 / RATE * rng.standard_normal((8, 3))   # 1.5 mm/s for 8 ms
+    xi = np.concatenate([smooth_onset(TRANS, 0.03, 1200), dwell,
+                         smooth_onset(ROT, np.deg2rad(40), 1500)])
+    segs = sg.segment_features(features(xi), CFG, RATE)
+    assert len(segs) == 2 and 1800 <= segs[1][0] < 1870, segs

@@ -16,8 +16,16 @@ is the mean, over the frame's 20 steps, of the same direction-only twist
 features (d_w, d_v) our method uses (unit rotation axis, unit translation
 direction, zero where negligible), so the comparison isolates the change-point
 principle; the kernel is the dot product of descriptors (linear), which
-makes v(a, b) an O(1) prefix-sum query; m_max is 30 per grasped interval.
-Followed by our dwell cleanup (`segmentation_pipeline`).
+makes L_{m,n} the within-segment sum of squares; m_max is 30 per grasped
+interval. Followed by our dwell cleanup (`segmentation_pipeline`).
+
+The minimization of L_{m,n} for each m is ruptures' `KernelCPD` (linear
+kernel, min_size 1: exact dynamic programming, O(n) memory); the penalty is
+not a linear `pen`, so it is applied here over predict(n_bkps=m) for every
+m, and m = 0 (no change) is costed apart as v(0, n). Since L >= 0, any
+m > M costs at least C g(M + 1, n): the search runs M = 8, 16, .. m_max
+and stops once the best cost so far is below that bound (exact, and cheap
+when there are few changes, the dynamic programming being O(M n^2)).
 """
 
 from dataclasses import dataclass
@@ -40,7 +48,10 @@ class KtsConfig:
 
 
 def within_segment_variance(X):
-    """V[a, b] = v(a, b) for a linear kernel, frames a..b-1 (inf where b <= a)."""
+    """V[a, b] = v(a, b) for a linear kernel, frames a..b-1 (inf where b <= a).
+
+    O(n^2) memory: the definition, for checking `change_points` on small n.
+    """
     n = len(X)
     c = np.zeros((n + 1, X.shape[1]))
     np.cumsum(X, axis=0, out=c[1:])
@@ -52,27 +63,36 @@ def within_segment_variance(X):
     return np.where(length > 0, np.maximum(V, 0.0), np.inf)
 
 
+def kts_penalty(m, n):
+    """g(m, n) = m (log(n / m) + 1), 0 for m = 0."""
+    return m * (np.log(n / m) + 1.0) if m > 0 else 0.0
+
+
 def change_points(X, penalty, max_change_points):
     """Frame indices where segments start (0 included): KTS on descriptors X (n, d)."""
+    import ruptures
+
+    X = np.ascontiguousarray(X, dtype=float)
     n = len(X)
-    V = within_segment_variance(X)
     m_max = min(max_change_points, n - 1)
-    D = V[0].copy()              # D[b]: best cost of frames 0..b-1 in k+1 segments
-    back = []
-    best_cost, best_m = D[n], 0
-    for m in range(1, m_max + 1):
-        total = D[:, None] + V    # total[a, b]: last segment a..b-1
-        arg = np.argmin(total, axis=0)
-        D = total[arg, np.arange(n + 1)]
-        back.append(arg)
-        cost = D[n] + penalty * m * (np.log(n / m) + 1.0)
-        if cost < best_cost:
-            best_cost, best_m = cost, m
-    starts, b = [], n
-    for m in range(best_m, 0, -1):
-        b = int(back[m - 1][b])
-        starts.append(b)
-    return [0] + starts[::-1]
+    centred = X - X.mean(axis=0)
+    best_cost, best = float(np.sum(centred * centred)), []  # m = 0: v(0, n)
+    if m_max < 1:
+        return [0]
+    algo = ruptures.KernelCPD(kernel="linear", min_size=1).fit(X)
+    M, done = min(8, m_max), 0
+    while True:
+        algo.predict(n_bkps=M)  # one dynamic programming gives every m <= M
+        for m in range(done + 1, M + 1):
+            bkps = algo.predict(n_bkps=m)  # ends of segments, n last
+            cost = algo.cost.sum_of_costs(bkps) + penalty * kts_penalty(m, n)
+            if cost < best_cost:
+                best_cost, best = cost, bkps[:-1]
+        done = M
+        if M == m_max or best_cost <= penalty * kts_penalty(M + 1, n):
+            break
+        M = min(2 * M, m_max)
+    return [0] + [int(b) for b in best]
 
 
 def frame_descriptors(R, p, idx, rate_hz, config=None):

@@ -23,9 +23,10 @@ import numpy as np
 
 from screwlfd_drake.bench.timing import CallbackTimer
 from screwlfd_drake.paths import EXPERIMENTS_DIR
+from screwlfd_drake.tasks import TASK_NAMES
 
 TITLE = "Full trials (real-time factor; C++ vs our Python)"
-TASKS = ["peg", "lock", "battery", "screw"]
+TASKS = list(TASK_NAMES)
 QUICK_DURATION_S = 8.0
 STATION_ALONE_S = 2.0
 # Systems whose share is at least this fraction of the wall time get a row.

@@ -32,6 +32,10 @@ REQUIRED_KEYS = {"t": 1, "p_WE": 3, "quat_WE": 4, "force_E": 3, "torque_E": 3}
 MIN_SAMPLES = 300
 # |norm(q) - 1| above this is an error rather than rounding to be normalized away.
 QUAT_NORM_TOL = 1e-2
+# |p_WE| above this (m) is refused: beyond any manipulator's workspace even with
+# the world frame a few metres away, below the millimetre values of a
+# tabletop workspace (hundreds), the usual mistake.
+MAX_POSITION_M = 10.0
 
 
 @dataclass
@@ -162,6 +166,11 @@ def validate(demo, source="", row_offset=None, min_samples=MIN_SAMPLES):
         _fail(source, f"{where('quat_WE', i)}: quaternion norm {qn[i]:.4g} is far from 1 "
                       "(expected a unit quaternion w, x, y, z)")
     quat = geometry.quaternion_sign_continuity(arrays["quat_WE"] / qn[:, None])
+    reach = np.linalg.norm(arrays["p_WE"], axis=1)
+    if reach.max() > MAX_POSITION_M:
+        i = int(np.argmax(reach))
+        _fail(source, f"{where('p_WE', i)}: positions up to {reach[i]:.3g} m: are p_WE in metres? "
+                      f"(refused above {MAX_POSITION_M:g} m; millimetres must be divided by 1000)")
 
     gripper = None
     if demo.gripper_closed is not None:

@@ -15,7 +15,11 @@ from screwlfd_drake.learning.config import SegmentationConfig
 
 @dataclass
 class Features:
-    """Per-step direction features and prefix sums for O(1) range queries."""
+    """Per-step direction features and prefix sums for O(1) range queries.
+
+    speed: per step max(|w| / eps_w, |v| / eps_v), the step's motion in units
+    of the negligible-motion thresholds (a step is still below 1).
+    """
 
     dw: np.ndarray   # (M, 3) unit rotation axes, zero where negligible
     dv: np.ndarray   # (M, 3) unit translation directions, zero where negligible
@@ -26,6 +30,7 @@ class Features:
     nw: np.ndarray   # (M+1,) prefix counts of steps with a rotation direction
     nv: np.ndarray   # (M+1,) ... with a translation direction
     nm: np.ndarray   # (M+1,) ... with either (moving steps)
+    speed: np.ndarray = None  # (M,) motion over the thresholds
 
     @property
     def num_steps(self):
@@ -55,7 +60,9 @@ def direction_features(xi, config=None, rate_hz=1000.0):
                     Sw=_prefix(dw[:, :, None] * dw[:, None, :]),
                     Sv=_prefix(dv[:, :, None] * dv[:, None, :]),
                     nw=_prefix(has_w.astype(float)), nv=_prefix(has_v.astype(float)),
-                    nm=_prefix((has_w | has_v).astype(float)))
+                    nm=_prefix((has_w | has_v).astype(float)),
+                    speed=np.maximum(np.linalg.norm(w, axis=1) / eps_w,
+                                     np.linalg.norm(v, axis=1) / eps_v))
 
 
 @dataclass
@@ -105,3 +112,33 @@ def range_directions(F, a, b, min_rotation_rad, min_translation_m):
     v = (_principal(F.Sv[b] - F.Sv[a], ref_v)
          if trans >= min_translation_m and frac_v >= MIN_PART_FRACTION else np.zeros(3))
     return Directions(w, v, rot, trans)
+
+
+# A step this many times above the negligible-motion thresholds is part of a
+# motion, not tremor (the thresholds are about the smoothed tremor's 99th
+# percentile).
+CLEAR_MOTION = 3.0
+
+
+def motion_onset(F, lo, hi, min_moving):
+    """Where a motion starts in steps lo..hi-1, around the speed minimum there.
+
+    With still steps at the minimum (a dwell): the end of that still
+    interval, the step after the last still one before the first clearly
+    moving step (3x the thresholds) that follows it; without one, the first
+    run of `min_moving` moving steps. With no still step (no dwell, just a
+    slowdown): the minimum itself.
+    """
+    if hi - lo < 2:
+        return lo
+    s = F.speed[lo:hi]
+    k = int(np.argmin(s))
+    if s[k] > 1.0:
+        return lo + k
+    clear = np.flatnonzero(s[k:] > CLEAR_MOTION)
+    if len(clear):
+        still = np.flatnonzero(s[k:k + clear[0]] <= 1.0)
+        return lo + k + int(still[-1]) + 1
+    run = np.convolve((s[k:] > 1.0).astype(float), np.ones(min_moving), "valid") >= min_moving
+    first = np.flatnonzero(run)
+    return lo + k + int(first[0]) if len(first) else lo + k

@@ -9,10 +9,23 @@ duration unless told otherwise):
   q(t + dt) = Exp(dt / tau * eta) * q(t)                  (world-frame rotation)
 
 log is the rotation vector (twice the quaternion log); forcing terms
-f(x) = x sum_i psi_i(x) w_i / sum_i psi_i(x) with Gaussian bases equally spaced
-in time, weights learned per basis by locally weighted least squares
-(Schaal's LWR: w_i = sum x psi_i f / sum x^2 psi_i). beta_z = alpha_z / 4
-(critical damping).
+f(x) = x sum_i psi_i(x) w_i / sum_i psi_i(x) = Phi(x) W with Gaussian bases
+equally spaced in time. beta_z = alpha_z / 4 (critical damping).
+
+Weights by regularized global least squares on the trajectory itself: the
+integration below (step dt = the demonstration's sample period) is linear
+in the forcing, so e_k = p_k - g obeys, with kappa = dt / tau, a = alpha_z,
+b = beta_z, the recurrence
+  e_{k+1} = (2 - a kappa - a b kappa^2) e_k - (1 - a kappa) e_{k-1} + kappa^2 f_k
+and the rollout is e = e_free + L Phi W (L the recurrence as a filter).
+W minimizes |e_free + L Phi W - e_demo|^2 over [0, T] plus `AFTER_T_WEIGHT`
+times |e|^2 over [T, 2T] (the goal held: the weights the demonstration
+leaves free must not make the DMP wander after T) plus a relative ridge.
+The orientation uses the same filter on e = -log(g q^-1), linearized about
+the demonstration itself: e ~ e_demo + L (Phi W - f*), with f* the forcing
+under which the quaternion integration passes exactly through the
+demonstrated q_k (eta_{k+1} = log(q_{k+1} q_k^-1) / kappa), so only the
+small fitting error, not the whole motion, goes through the linearization.
 
 For a LeafSystem the DMP is pure: `initial_state` makes a flat state vector
 [x, p (3), quat (4), z (3), eta (3)] (14), `step(state, dt, ...)` returns the
@@ -30,6 +43,11 @@ from screwlfd_drake import geometry
 from screwlfd_drake.learning.config import DmpConfig
 
 STATE_SIZE = 14
+# Weight of the goal-holding rows after T against the demonstration's rows:
+# a hundredth, so that they decide only what the demonstration leaves free.
+AFTER_T_WEIGHT = 0.01
+# Relative ridge (lambda / mean diagonal of the normal matrix): numerical only.
+RIDGE = 1e-9
 _X, _P, _Q, _Z, _ETA = 0, slice(1, 4), slice(4, 8), slice(8, 11), slice(11, 14)
 
 
@@ -70,6 +88,55 @@ def _orientation_error(goal_quat, quat):
     """log(g * q^-1) as a rotation vector (..., 3)."""
     return geometry.quaternion_to_rotvec(
         geometry.quaternion_multiply(goal_quat, geometry.quaternion_conjugate(quat)))
+
+
+def _linear_rollout(n, kappa, az, bz, e0, z0, F):
+    """(free (n, m), forced (n, k)): e_k of the integration from (e0, z0) unforced,
+    and from rest forced by each column of F (n, k).
+
+    The recurrence of the module docstring, e_{k+1} = c1 e_k - c2 e_{k-1} +
+    kappa^2 f_k: its two homogeneous solutions (e_0, e_{-1}) = (1, 0) and
+    (0, 1) by a scalar loop, the forced response as their convolution with
+    F (by FFT), e_{-1} = e_0 - kappa z_0 giving the start velocity.
+    """
+    c2 = 1.0 - kappa * az
+    c1 = 1.0 + c2 - kappa**2 * az * bz
+    A, B = np.empty(n), np.empty(n)
+    a0, a1, b0, b1 = 0.0, 1.0, 1.0, 0.0   # (y_{k-1}, y_k) of each solution
+    for k in range(n):
+        A[k], B[k] = a1, b1
+        a0, a1 = a1, c1 * a1 - c2 * a0
+        b0, b1 = b1, c1 * b1 - c2 * b0
+    free = np.outer(A, e0) + np.outer(B, e0 - kappa * z0)
+    m = 1 << int(2 * n - 1).bit_length()
+    h = np.zeros(n)
+    h[1:] = kappa**2 * A[:-1]          # response to a unit f_0
+    # Along contiguous rows: pocketfft is several times slower across a stride.
+    FT = np.ascontiguousarray(np.asarray(F, float).T)
+    forced = np.fft.irfft(np.fft.rfft(h, m) * np.fft.rfft(FT, m, axis=1), m, axis=1)[:, :n]
+    return free, forced.T
+
+
+def _exact_orientation_forcing(kappa, az, quat, tu, t, goal_quat, eta0, n_rows):
+    """f*_k (n_rows, 3) under which the orientation integration from eta0 passes
+    through the demonstrated q_k (on the grid tu), then stays at the goal.
+
+    eta_{k+1} = log(q_{k+1} q_k^-1) / kappa exactly; f_k from the eta update.
+    """
+    bz = az / 4.0
+    if len(tu) != len(t) or np.abs(tu - t).max() > 1e-9 * max(1.0, t[-1]):
+        idx = np.clip(np.searchsorted(t, tu, side="right") - 1, 0, len(t) - 2)
+        u = np.clip((tu - t[idx]) / (t[idx + 1] - t[idx]), 0.0, 1.0)
+        quat = geometry.quaternion_sign_continuity(
+            geometry.quaternion_slerp(quat[idx], quat[idx + 1], u))
+    n = len(tu)
+    q = np.concatenate([quat, np.broadcast_to(goal_quat, (n_rows + 1 - n, 4))])
+    r = _orientation_error(goal_quat, q)
+    eta = np.empty((n_rows + 1, 3))
+    eta[0] = eta0
+    eta[1:] = geometry.quaternion_to_rotvec(
+        geometry.quaternion_multiply(q[1:], geometry.quaternion_conjugate(q[:-1]))) / kappa
+    return (eta[1:] - eta[:-1]) / kappa - az * (bz * r[:-1] - eta[:-1])
 
 
 # Scalar quaternion helpers for `step` (one quaternion at a time in a 1 kHz
@@ -138,21 +205,40 @@ class CartesianDmp:
         if not tau > 0:
             raise ValueError("a DMP needs a demonstration longer than one sample")
         az, ax = cfg.alpha_z, cfg.alpha_x
-        bz = az / 4.0
-        x = np.exp(-ax * t / tau)
+        n = len(t)
         v = np.gradient(p, t, axis=0)
-        a = np.gradient(v, t, axis=0)
         w = _angular_velocity(quat, t)
-        wd = np.gradient(w, t, axis=0)
         g, gq = p[-1], quat[-1]
-        f_p = tau**2 * a - az * (bz * (g - p) - tau * v)
-        f_o = tau**2 * wd - az * (bz * _orientation_error(gq, quat) - tau * w)
+        # The demonstration on the uniform grid the fit integrates on, and the
+        # same time again after T with the goal as target.
+        kappa = 1.0 / (n - 1)
+        tu = np.linspace(0.0, tau, n)
+        target = np.zeros((2 * n - 1, 6))
+        e_o = -_orientation_error(gq, quat)
+        for j in range(3):
+            target[:n, j] = np.interp(tu, t, p[:, j] - g[j])
+            target[:n, 3 + j] = np.interp(tu, t, e_o[:, j])
         c, h = _basis(cfg.n_basis, ax)
-        psi, _ = _features(x, c, h)
-        # LWR per basis: w_i = sum x psi_i f / sum x^2 psi_i
-        den = (psi * (x**2)[:, None]).sum(axis=0) + 1e-12
-        wp = (psi * x[:, None]).T @ f_p / den[:, None]
-        wo = (psi * x[:, None]).T @ f_o / den[:, None]
+        _, Phi = _features(np.exp(-ax * kappa * np.arange(2 * n - 1)), c, h)
+        # Far from its centre a basis underflows to subnormal numbers, which
+        # make the products and FFTs below some 100 times slower: zero them.
+        Phi[Phi < 1e-200] = 0.0
+        e0 = np.concatenate([target[0, :3], target[0, 3:]])
+        z0 = tau * np.concatenate([v[0], w[0]])
+        free, forced = _linear_rollout(len(Phi), kappa, az, az / 4.0, e0, z0, Phi)
+        rows = np.ones(len(Phi))
+        rows[n:] = math.sqrt(AFTER_T_WEIGHT)
+        G = forced * rows[:, None]
+        A = G.T @ G
+        A[np.diag_indices_from(A)] += RIDGE * np.trace(A) / len(A)
+        # Orientation: the rollout linearized about the target itself,
+        # e ~ e* + L (Phi W - f*), f* the forcing that makes the quaternion
+        # integration follow e* exactly (from rest at the goal after T).
+        target[:, 3:] = _exact_orientation_forcing(kappa, az, quat, tu, t, gq, z0[3:], len(Phi))
+        target[:, 3:] = free[:, 3:] + _linear_rollout(len(Phi), kappa, az, az / 4.0, np.zeros(3),
+                                                      np.zeros(3), target[:, 3:])[1]
+        W = np.linalg.solve(A, G.T @ ((target - free) * rows[:, None]))
+        wp, wo = W[:, :3], W[:, 3:]
         return cls(duration=tau, p0=p[0].copy(), quat0=quat[0].copy(), goal_p=g.copy(),
                    goal_quat=gq.copy(), v0=v[0].copy(), w0=w[0].copy(), weights_p=wp,
                    weights_o=wo, alpha_z=az, alpha_x=ax)
@@ -185,31 +271,47 @@ class CartesianDmp:
         s[_ETA] = self.duration * np.asarray(self.w0 if w0 is None else w0, float)
         return s
 
+    @cached_property
+    def _step_constants(self):
+        c, h = self._centers_widths
+        g = tuple(float(v) for v in self.goal_p)
+        gq = tuple(float(v) for v in self.goal_quat)
+        return c, -h, self._weights, g, gq
+
     def step(self, state, dt, goal_p=None, goal_quat=None, tau=None):
-        """The state dt seconds later (a new array; `state` is not changed)."""
+        """The state dt seconds later (a new array; `state` is not changed).
+
+        Plain floats except the forcing (six small array operations over the
+        bases): a 1 kHz LeafSystem calls this every tick.
+        """
+        c, neg_h, W, g, gq = self._step_constants
         tau = self.duration if tau is None else float(tau)
-        g = self.goal_p if goal_p is None else np.asarray(goal_p, float)
-        gw, gx, gy, gz = (self.goal_quat if goal_quat is None else goal_quat)
-        x = float(state[_X])
-        p, z, eta = state[_P], state[_Z], state[_ETA]
-        q = (float(state[4]), float(state[5]), float(state[6]), float(state[7]))
-        fp, fo = self.forcing(x)
-        az, bz = self.alpha_z, self.beta_z
+        if goal_p is not None:
+            g = tuple(float(v) for v in goal_p)
+        if goal_quat is not None:
+            gq = tuple(float(v) for v in goal_quat)
+        x, px, py, pz, qw, qx, qy, qz, zx, zy, zz, ex, ey, ez = (
+            state.tolist() if isinstance(state, np.ndarray) else [float(v) for v in state])
+        d = x - c
+        psi = np.exp(neg_h * (d * d))
+        fpx, fpy, fpz, fox, foy, foz = ((psi @ W) * (x / max(float(psi.sum()), 1e-300))).tolist()
+        az = self.alpha_z
+        abz = az * az / 4.0
         k = dt / tau
-        z_new = z + k * (az * (bz * (g - p) - z) + fp)
-        e_o = np.array(_log_quat(_qmul((gw, gx, gy, gz), (q[0], -q[1], -q[2], -q[3]))))
-        eta_new = eta + k * (az * (bz * e_o - eta) + fo)
-        qn = _qmul(_exp_quat(*(k * eta_new)), q)
-        if qn[0] * q[0] + qn[1] * q[1] + qn[2] * q[2] + qn[3] * q[3] < 0:
-            qn = (-qn[0], -qn[1], -qn[2], -qn[3])
-        n = math.sqrt(qn[0] ** 2 + qn[1] ** 2 + qn[2] ** 2 + qn[3] ** 2)
-        out = np.empty(STATE_SIZE)
-        out[_X] = x * math.exp(-self.alpha_x * k)
-        out[_P] = p + k * z_new
-        out[_Q] = (qn[0] / n, qn[1] / n, qn[2] / n, qn[3] / n)
-        out[_Z] = z_new
-        out[_ETA] = eta_new
-        return out
+        zx += k * (abz * (g[0] - px) - az * zx + fpx)
+        zy += k * (abz * (g[1] - py) - az * zy + fpy)
+        zz += k * (abz * (g[2] - pz) - az * zz + fpz)
+        q = (qw, qx, qy, qz)
+        rx, ry, rz = _log_quat(_qmul(gq, (qw, -qx, -qy, -qz)))
+        ex += k * (abz * rx - az * ex + fox)
+        ey += k * (abz * ry - az * ey + foy)
+        ez += k * (abz * rz - az * ez + foz)
+        nw, nx, ny, nz = _qmul(_exp_quat(k * ex, k * ey, k * ez), q)
+        if nw * qw + nx * qx + ny * qy + nz * qz < 0:
+            nw, nx, ny, nz = -nw, -nx, -ny, -nz
+        inv = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
+        return np.array([x * math.exp(-self.alpha_x * k), px + k * zx, py + k * zy, pz + k * zz,
+                         nw * inv, nx * inv, ny * inv, nz * inv, zx, zy, zz, ex, ey, ez])
 
     @staticmethod
     def position(state):

@@ -7,16 +7,20 @@ xi = (s, -s x q + h s). Steps:
    of the smoothed increments (for a constant screw any such mix gives the
    same normalized progress), sampled at `resample_points` equal steps;
 2. the reduced-parameter problem: theta_i = scale * theta*_i with theta*_i
-   the normalized progress (monotone, 0..1), decision variables (s, q, h,
-   scale), constraints |s| = 1 and s.q = 0, cost the Huber loss of the
-   weighted se(3) residuals r_i = log(exp(xi theta_i)^-1 T_i^rel), as a Drake
-   `MathematicalProgram` solved by SNOPT (or IPOPT/NLopt); the Huber loss is
-   the smooth pseudo-Huber delta^2 (sqrt(1 + (e/delta)^2) - 1) of
-   e = |[w_R r_w; w_T r_v]|, and its gradient comes from batched finite
-   differences of the vectorized residuals (one numpy pass, no per-sample
-   Python);
+   the normalized progress (monotone, 0..1), variables (s, q, h, scale) with
+   |s| = 1 and s.q = 0, cost the Huber loss of the weighted se(3) residuals
+   r_i = log(exp(xi theta_i)^-1 T_i^rel): the smooth pseudo-Huber
+   delta^2 (sqrt(1 + (e/delta)^2) - 1) of e = |[w_R r_w; w_T r_v]|.
+   Solved (`fit_reduced`) on the 6 free coordinates V = scale * xi (s, scale
+   = |V_w|, h = s.V_v / scale, q = s x V_v / scale): V_0 the mean twist (sum
+   of the per-step twists over the progress), then Gauss-Newton steps on
+   the pseudo-Huber cost (per sample the weight 1 / sqrt(1 + (e_i/delta)^2)
+   of IRLS plus the loss's own curvature) with a finite-difference Jacobian,
+   Levenberg-damped when a step does not lower the cost. The reference is
+   a Drake `MathematicalProgram` over (s, q, h, scale) with the two
+   constraints (`screw_fit_drake.fit_reduced_drake`, variant 'reduced_drake');
 3. the full variant (for the benchmark): one theta_i per sample instead of
-   the scale;
+   the scale, by the same `MathematicalProgram` (`screw_fit_drake.fit_full`);
 4. a segment with negligible accumulated rotation is a pure translation:
    the direction by PCA of the positions in the start frame, progress the
    displacement along it.
@@ -31,9 +35,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue
-from pydrake.solvers import (IpoptSolver, MathematicalProgram, NloptSolver, SnoptSolver,
-                             SolverOptions)
 
 from screwlfd_drake import geometry
 from screwlfd_drake.learning.config import ScrewFitConfig
@@ -41,7 +42,6 @@ from screwlfd_drake.learning.config import ScrewFitConfig
 # Length that converts translation to the same footing as rotation when
 # measuring progress (1 rad ~ 0.1 m); it only matters for noise.
 _PROGRESS_LENGTH_M = 0.1
-_FD_STEP = 1e-7
 
 
 @dataclass
@@ -150,6 +150,54 @@ def residuals(xi, theta, R_rel, p_rel):
     return geometry.log_se3_matrix(dR, dp)
 
 
+def _cross(a, b):
+    """a x b for vectors stored as (3, ...) component arrays."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def twist_residuals(V, theta, quat_rel, p_rel):
+    """r_i = log(exp(V theta_i)^-1 T_i^rel) for K scaled twists V (K, 6): (K, M, 6).
+
+    The same map as `residuals`, through quaternions and component arrays
+    (no batched 3x3 products): quat_rel (M, 4) and p_rel (M, 3) are the
+    samples' poses, theta (M,) their progress.
+    """
+    w = V[:, :3].T[:, :, None] * theta            # (3, K, M)
+    v = V[:, 3:].T[:, :, None] * theta
+    t2 = np.sum(w * w, axis=0)
+    t = np.sqrt(t2)
+    small = t < 1e-4
+    ts = np.where(small, 1.0, t)
+    half_sin = np.where(small, 0.5 - t2 / 48, np.sin(ts / 2) / ts)   # sin(t/2) / t
+    b = np.where(small, 0.5 - t2 / 24, 2 * half_sin**2)              # (1 - cos t) / t^2
+    c = np.where(small, 1 / 6 - t2 / 120, (ts - np.sin(ts)) / ts**3)
+    wv = _cross(w, v)
+    pe = v + b * wv + c * _cross(w, wv)           # translation of exp(V theta)
+    ew, ex = np.cos(t / 2), half_sin * w          # its quaternion
+    qw, qv = quat_rel[:, 0], quat_rel[:, 1:].T    # (M,), (3, M)
+    # dq = conj(e) * q_rel
+    dw = ew * qw + np.sum(ex * qv[:, None], axis=0)
+    dv = ew * qv[:, None] - qw * ex - _cross(ex, np.broadcast_to(qv[:, None], ex.shape))
+    # dp = R_e^T (p_rel - p_e): rotate by conj(e): x + 2 ew (-ex x x) + 2 (-ex) x (-ex x x)
+    x = p_rel.T[:, None] - pe
+    ux = _cross(ex, x)
+    dp = x - 2 * ew * ux + 2 * _cross(ex, ux)
+    sign = np.where(dw < 0, -1.0, 1.0)
+    dw, dv = dw * sign, dv * sign
+    sv = np.sqrt(np.sum(dv * dv, axis=0))
+    angle = 2 * np.arctan2(sv, dw)
+    tiny = sv < 1e-8
+    rw = dv * np.where(tiny, 2.0 / np.maximum(dw, 1e-300) * (1 + sv**2 / 6),
+                       angle / np.where(tiny, 1.0, sv))
+    a2 = angle * angle
+    la = angle < 1e-3
+    an = np.where(la, 1.0, angle)
+    cj = np.where(la, 1 / 12 + a2 / 720, (1 - (an / 2) / np.tan(an / 2)) / an**2)
+    rwp = _cross(rw, dp)
+    rv = dp - 0.5 * rwp + cj * _cross(rw, rwp)
+    return np.concatenate([rw, rv], axis=0).transpose(1, 2, 0)
+
+
 class _Loss:
     """Weighted (pseudo-)Huber loss of the residuals, with finite-difference gradients."""
 
@@ -177,51 +225,6 @@ class _Loss:
         return self.norm * val, self.norm * dval
 
 
-def _autodiff_cost(fun_and_grad):
-    """A Drake cost callable from a numpy (value, gradient) function."""
-
-    def cost(x):
-        if x.dtype == object:
-            xv = ExtractValue(x).reshape(-1)
-            f, g = fun_and_grad(xv)
-            return AutoDiffXd(f, g @ ExtractGradient(x))
-        return fun_and_grad(np.asarray(x, float))[0]
-
-    return cost
-
-
-def _solver(name):
-    solvers = {"snopt": SnoptSolver, "ipopt": IpoptSolver, "nlopt": NloptSolver}
-    if name not in solvers:
-        raise ValueError(f"unknown solver {name!r} (snopt, ipopt or nlopt)")
-    s = solvers[name]()
-    if not s.available():
-        for alt in solvers.values():
-            if alt().available():
-                return alt()
-    return s
-
-
-def _solve(prog, x, x0, cfg):
-    solver = _solver(cfg.solver)
-    opts = SolverOptions()
-    if isinstance(solver, SnoptSolver):
-        opts.SetOption(solver.solver_id(), "Major optimality tolerance", 1e-6)
-        opts.SetOption(solver.solver_id(), "Major feasibility tolerance", 1e-10)
-        opts.SetOption(solver.solver_id(), "Major iterations limit", 500)
-    elif isinstance(solver, IpoptSolver):
-        opts.SetOption(solver.solver_id(), "tol", 1e-10)
-        opts.SetOption(solver.solver_id(), "print_level", 0)
-    result = solver.Solve(prog, x0, opts)
-    return result, solver.solver_id().name()
-
-
-def _screw_constraints(prog, x):
-    s, q = x[0:3], x[3:6]
-    prog.AddConstraint(lambda z: np.array([z[:3] @ z[:3]]), [1.0], [1.0], s)
-    prog.AddConstraint(lambda z: np.array([z[:3] @ z[3:6]]), [0.0], [0.0], np.concatenate([s, q]))
-
-
 def _initial_screw(R_rel, p_rel):
     """(s, q, h, total rotation) from the sum of the per-step twists."""
     xi = geometry.relative_twists(R_rel, p_rel).sum(axis=0)
@@ -231,70 +234,77 @@ def _initial_screw(R_rel, p_rel):
     return screw.s, screw.q, screw.h, mag
 
 
-def fit_reduced(R_rel, p_rel, theta_star, cfg):
-    """Reduced fit over (s, q, h, scale); returns (x, FitReport)."""
-    loss = _Loss(cfg, len(theta_star))
-    theta_star = np.asarray(theta_star, float)
+def _screw_of_twist(V):
+    """(s, q, h, scale) of a scaled twist V = scale * (s, -s x q + h s), scale = |V_w| > 0."""
+    scale = float(np.linalg.norm(V[:3]))
+    s = V[:3] / scale
+    return np.concatenate([s, np.cross(s, V[3:]) / scale, [s @ V[3:] / scale, scale]])
 
-    def fun_and_grad(x):
-        X = np.repeat(x[None], 9, axis=0)
-        X[1:, :] += _FD_STEP * np.eye(8)
-        r = residuals(_twists(X), X[:, 7:8] * theta_star[None], R_rel[None], p_rel[None])
-        f, dfr = loss.value_and_dvalue_dr(r[0])
-        dr = (r[1:] - r[0]) / _FD_STEP
-        return f, np.einsum("mj,kmj->k", dfr, dr)
 
-    return _run(R_rel, p_rel, fun_and_grad, 8, _x0_reduced(R_rel, p_rel),
-                lambda x: x[7] * theta_star, cfg)
+def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30):
+    """Reduced fit by Gauss-Newton on V = scale * xi; returns (x (s, q, h, scale), FitReport)."""
+    t0 = time.perf_counter()
+    th = np.asarray(theta_star, float)
+    M = len(th)
+    loss = _Loss(cfg, M)
+    wts = np.array([cfg.weight_rotation] * 3 + [cfg.weight_translation] * 3)
+    quat_rel = geometry.rotation_to_quaternion(R_rel)
+    probe = np.vstack([np.zeros(6), 1e-7 * np.eye(6)])
+
+    def evaluate(V):
+        """Cost, weighted residuals u (M, 6) and W dr/dV (6, M, 6) at V: one batch of 7."""
+        r = twist_residuals(V + probe, th, quat_rel, p_rel)
+        return loss.value_and_dvalue_dr(r[0])[0], wts * r[0], wts * (r[1:] - r[0]) / 1e-7, r[0]
+
+    V = geometry.relative_twists(R_rel, p_rel).sum(axis=0) / (th[-1] - th[0])
+    cost, u, WJ, r = evaluate(V)
+    damping, converged = 0.0, False
+    for _ in range(max_iterations):
+        Jf = WJ.reshape(6, -1)
+        if loss.huber:
+            # rho(|u|) has gradient c u and Hessian c I - (c^3 / delta^2) u u^T,
+            # positive definite (its eigenvalues are c and c / (1 + |u|^2/delta^2)):
+            # Gauss-Newton on it converges quadratically where IRLS alone is linear.
+            c = 1.0 / np.sqrt(1.0 + np.sum(u * u, axis=1) / loss.delta**2)
+            Wu = np.sum(WJ * u, axis=2)                     # (6, M)
+            H = (Jf * np.repeat(c, 6)) @ Jf.T - (Wu * (c**3 / loss.delta**2)) @ Wu.T
+        else:
+            c = np.ones(M)
+            H = Jf @ Jf.T
+        g = Jf @ (c[:, None] * u).reshape(-1)
+        while damping < 1e8:
+            dV = -np.linalg.solve(H + damping * np.diag(np.diag(H)), g)
+            trial = evaluate(V + dV)
+            if trial[0] <= cost or trial[0] <= cost * (1 + 1e-12):
+                break
+            damping = max(1e-3, 10 * damping)
+        else:  # no descent left along any damped step
+            converged = True
+            break
+        if trial[0] > cost:  # no change beyond rounding: at the optimum
+            converged = True
+            break
+        drop = cost - trial[0]
+        V = V + dV
+        cost, u, WJ, r = trial
+        damping *= 0.1
+        if np.abs(dV).max() < 1e-12 * (1.0 + np.abs(V).max()) or drop <= 1e-12 * cost:
+            converged = True
+            break
+    report = _report("gauss-newton", converged, time.perf_counter() - t0, cost, r, 6, M)
+    return _screw_of_twist(V), report
+
+
+def _report(solver, success, seconds, cost, r, nvar, m):
+    return FitReport(solver=solver, success=bool(success), seconds=seconds, cost=float(cost),
+                     rms_rotation=float(np.sqrt(np.mean(np.sum(r[:, :3] ** 2, 1)))),
+                     rms_translation=float(np.sqrt(np.mean(np.sum(r[:, 3:] ** 2, 1)))),
+                     num_variables=nvar, num_samples=m)
 
 
 def _x0_reduced(R_rel, p_rel):
     s, q, h, scale = _initial_screw(R_rel, p_rel)
     return np.concatenate([s, q, [h, scale]])
-
-
-def fit_full(R_rel, p_rel, theta_star, cfg):
-    """Full fit over (s, q, h, theta_1..theta_M); returns (x, FitReport)."""
-    M = len(theta_star)
-    loss = _Loss(cfg, M)
-    theta_star = np.asarray(theta_star, float)
-
-    def fun_and_grad(x):
-        base = x[:7]
-        th = x[7:]
-        X = np.repeat(base[None], 8, axis=0)
-        X[1:, :] += _FD_STEP * np.eye(7)
-        TH = np.repeat(th[None], 9, axis=0)
-        TH[8] += _FD_STEP  # residual i depends on theta_i only: one pass for all
-        XI = np.concatenate([_twists(X), _twists(base[None])], axis=0)
-        r = residuals(XI, TH, R_rel[None], p_rel[None])
-        f, dfr = loss.value_and_dvalue_dr(r[0])
-        dr = (r[1:8] - r[0]) / _FD_STEP
-        g_base = np.einsum("mj,kmj->k", dfr, dr)
-        g_th = np.einsum("mj,mj->m", dfr, (r[8] - r[0]) / _FD_STEP)
-        return f, np.concatenate([g_base, g_th])
-
-    x0r = _x0_reduced(R_rel, p_rel)
-    x0 = np.concatenate([x0r[:7], x0r[7] * theta_star])
-    return _run(R_rel, p_rel, fun_and_grad, 7 + M, x0, lambda x: x[7:], cfg)
-
-
-def _run(R_rel, p_rel, fun_and_grad, nvar, x0, theta_of, cfg):
-    prog = MathematicalProgram()
-    x = prog.NewContinuousVariables(nvar, "x")
-    _screw_constraints(prog, x)
-    prog.AddCost(_autodiff_cost(fun_and_grad), x)
-    t0 = time.perf_counter()
-    result, name = _solve(prog, x, x0, cfg)
-    sec = time.perf_counter() - t0
-    xs = result.GetSolution(x)
-    r = residuals(_twists(xs[None])[0], theta_of(xs), R_rel, p_rel)
-    report = FitReport(solver=name, success=bool(result.is_success()), seconds=sec,
-                       cost=float(result.get_optimal_cost()),
-                       rms_rotation=float(np.sqrt(np.mean(np.sum(r[:, :3] ** 2, 1)))),
-                       rms_translation=float(np.sqrt(np.mean(np.sum(r[:, 3:] ** 2, 1)))),
-                       num_variables=nvar, num_samples=len(p_rel))
-    return xs, report
 
 
 def motion_duration(t, prog, lo=0.01, hi=0.99):
@@ -321,10 +331,12 @@ def accumulated_rotation(R_rel, p_rel):
     return float(np.linalg.norm(xi[:, :3].sum(axis=0)))
 
 
-def fit_segment(t, R, p, config=None, variant="reduced"):
+def fit_segment(t, R, p, config=None, variant="reduced", solver=None):
     """Fit one segment's poses (R (N,3,3), p (N,3)) at times t: (Primitive, FitReport or None).
 
-    variant 'reduced' (the paper's) or 'full' (one theta per sample).
+    variant 'reduced' (the paper's, by Gauss-Newton); the MathematicalProgram
+    variants ('reduced_drake', the reference, and 'full', one theta per
+    sample) come with their `solver` from screw_fit_drake.fit_segment_variant.
     """
     cfg = config or ScrewFitConfig()
     R = np.asarray(R, float)
@@ -343,10 +355,11 @@ def fit_segment(t, R, p, config=None, variant="reduced"):
         return Primitive("translation", d, np.zeros(3), float("inf"), dist, duration), None
     idx = uniform_progress_indices(prog, cfg.resample_points)
     Rr, pr, th = R_rel[idx], p_rel[idx], prog[idx] - prog[ref]
-    fit = fit_reduced if variant == "reduced" else fit_full
-    xs, report = fit(Rr, pr, th, cfg)
+    if solver is None and variant != "reduced":
+        raise ValueError(f"variant {variant!r} needs its solver (screw_fit_drake.fit_segment_variant)")
+    xs, report = (solver or fit_reduced)(Rr, pr, th, cfg)
     s, q, h = xs[0:3], xs[3:6], float(xs[6])
-    theta_end = float(xs[7] if variant == "reduced" else xs[-1] - xs[7])
+    theta_end = float(xs[-1] - xs[7] if variant == "full" else xs[7])
     s = s / np.linalg.norm(s)
     if theta_end < 0:
         s, theta_end = -s, -theta_end

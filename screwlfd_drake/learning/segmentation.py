@@ -24,13 +24,17 @@ Steps, each a function here:
    both parts are merged, with the hysteresis deciding when a part counts
    (`merge_similar`);
 7. dwell cleanup: segments below both 5 mm and 10 deg are merged into a
-   neighbour (`cleanup_dwells`), after which step 6 is repeated.
+   neighbour (`cleanup_dwells`), after which step 6 is repeated;
+8. boundaries at the motion onset (`place_at_onsets`): each boundary, once
+   decided by direction, moves to where the new motion starts (a smooth
+   onset shows its direction only some 100 ms after the hand moves).
 
 Rules the paper leaves implicit, ours: a part a block shows none of counts
 against the segment only if the segment's ratio of rotation to translation
 says it should be visible in that block (a slow block cannot show a small
 part); a segment younger than the hysteresis minimum (2 mm and 5 deg of net
-motion) only grows, so its own slow start cannot split it.
+motion) only grows, so its own slow start cannot split it; a direction
+measured while barely moving counts for little (`step_costs`).
 
 Index conventions: N poses give N-1 steps; step i moves pose i to pose i+1.
 A boundary at step k starts a new segment at pose k; segments are pose index
@@ -43,7 +47,8 @@ import numpy as np
 
 from screwlfd_drake import geometry
 from screwlfd_drake.learning.config import LearningConfig, SegmentationConfig
-from screwlfd_drake.learning.direction_features import direction_features, range_directions
+from screwlfd_drake.learning.direction_features import (CLEAR_MOTION, direction_features,
+                                                       motion_onset, range_directions)
 from screwlfd_drake.learning.smoothing import smooth_se3
 from screwlfd_drake.demonstrations.editing import contact_phase
 from screwlfd_drake.learning.smoothing import smooth_pieces
@@ -84,17 +89,28 @@ def block_similarity(block, seg, cfg):
 
 
 def step_costs(F, a, b, target, cfg):
-    """Per-step cost l(f_i; target) for steps a..b-1."""
-    return (cfg.refinement_weight_rotation * (1.0 - F.dw[a:b] @ target.w)
+    """Per-step cost l(f_i; target) for steps a..b-1.
+
+    A direction measured while barely moving counts for little: the cost
+    blends from the directionless one (1 per part, the same under any
+    target) at the negligible-motion threshold to the full 1 - d.t at
+    CLEAR_MOTION times it, so a tremor burst in a dwell cannot pull a split.
+    """
+    full = (cfg.refinement_weight_rotation * (1.0 - F.dw[a:b] @ target.w)
             + cfg.refinement_weight_translation * (1.0 - F.dv[a:b] @ target.v))
+    if F.speed is None:
+        return full
+    trust = np.clip((F.speed[a:b] - 1.0) / (CLEAR_MOTION - 1.0), 0.0, 1.0)
+    neutral = cfg.refinement_weight_rotation + cfg.refinement_weight_translation
+    return neutral + trust * (full - neutral)
 
 
 def refine_in_block(F, a, b, before, after, cfg):
     """k* in 0..b-a-1 minimizing sum_{i<k} l(f_i; before) + sum_{i>=k} l(f_i; after).
 
-    Ties (directionless samples cost the same under both) go to the latest k,
-    so a dwell ahead of the new motion stays with the old segment and the
-    boundary is where the new motion starts.
+    Ties (directionless samples cost the same under both; splits within
+    half of one clearly moving step's cost count as ties) go to the latest
+    k, so a dwell ahead of the new motion stays with the old segment.
     """
     lb = step_costs(F, a, b, before, cfg)
     la = step_costs(F, a, b, after, cfg)
@@ -104,7 +120,7 @@ def refine_in_block(F, a, b, before, after, cfg):
     ca = np.cumsum(la[::-1])[::-1]
     cost = cb + ca
     m = cost.min()
-    return int(np.flatnonzero(cost <= m + 1e-9 * (1.0 + abs(m)))[-1])
+    return int(np.flatnonzero(cost <= m + 0.5)[-1])
 
 
 def block_bounds(num_steps, B):
@@ -235,7 +251,7 @@ def cleanup_dwells(F, segments, cfg):
     return segs
 
 
-def segment_features(F, cfg):
+def segment_features(F, cfg, rate_hz=1000.0):
     """All scanning and refinement steps on precomputed features; step ranges."""
     cuts = scan_blocks(F, cfg)
     M = F.num_steps
@@ -247,7 +263,34 @@ def segment_features(F, cfg):
         segs = merge_similar(F, cleanup_dwells(F, segs, cfg), cfg)
         if len(segs) == before:
             break
-    return segs
+    # 20 ms of motion marks an onset: longer than a tremor burst above the
+    # threshold after smoothing, well below the 0.2 s boundary tolerance.
+    return place_at_onsets(F, segs, cfg, max(1, int(round(0.02 * rate_hz))))
+
+
+def place_at_onsets(F, segments, cfg, min_moving):
+    """Step 8: each boundary moved to the onset of the motion after it.
+
+    Within a block either side of the boundary of segments A and B: k_dir,
+    where B's directions take over (`refine_in_block`), then the onset at the
+    speed minimum from a block before k_dir to half a block after it
+    (`motion_onset`: the motion starts before its direction shows; a turning
+    path shows it before the slowdown).
+    """
+    L = cfg.block_length_samples
+    segs = [list(s) for s in segments]
+    for i in range(1, len(segs)):
+        a, b, e = segs[i - 1][0], segs[i][0], segs[i][1]
+        lo, hi = max(a + 1, b - L), min(e - 1, b + L)
+        if hi - lo < 2:
+            continue
+        k_dir = lo + refine_in_block(F, lo, hi, _seg_dirs(F, (a, b), cfg),
+                                     _seg_dirs(F, (b, e), cfg), cfg)
+        v_lo, v_hi = max(lo, k_dir - L), min(hi, k_dir + L // 2)
+        k = motion_onset(F, v_lo, v_hi, min_moving)
+        if a < k < e:
+            segs[i - 1][1] = segs[i][0] = k
+    return [tuple(s) for s in segs]
 
 
 def _configs(config):
@@ -276,7 +319,7 @@ def segment(R, p, config=None, rate_hz=1000.0, smoothed=False):
         xi = geometry.relative_twists(R, p)
     else:
         _, _, xi = smooth_se3(R, p, rate_hz, smooth_cfg)
-    steps = segment_features(direction_features(xi, seg_cfg, rate_hz), seg_cfg)
+    steps = segment_features(direction_features(xi, seg_cfg, rate_hz), seg_cfg, rate_hz)
     return steps_to_pose_segments(steps, n)
 
 

@@ -120,8 +120,8 @@ def random_motions(rng, n):
     return motions
 
 
-def speed_profile(n, rng, warp=0.4):
-    """Monotone progress 0..1 over n samples: min-jerk under a random time warp."""
+def _warped_clock(n, rng, warp):
+    """Monotone 0..1 over n samples: uniform time under a random sinusoidal warp."""
     u = np.linspace(0.0, 1.0, n)
     if warp > 0:
         k = rng.integers(1, 3)
@@ -130,7 +130,48 @@ def speed_profile(n, rng, warp=0.4):
         uw = u + a * (np.sin(2 * np.pi * k * u + ph) - np.sin(ph)) / (2 * np.pi * k)
         uw = (uw - uw[0]) / (uw[-1] - uw[0])
         u = np.maximum.accumulate(uw)
+    return u
+
+
+def speed_profile(n, rng, warp=0.4):
+    """Monotone progress 0..1 over n samples: min-jerk under a random time warp."""
+    u = _warped_clock(n, rng, warp)
     return 10 * u**3 - 15 * u**4 + 6 * u**5
+
+
+def onset_profile(n, rng, exponents=(1.5, 3.0), warp=0.3):
+    """Monotone progress 0..1 over n samples with a human-like, smooth onset.
+
+    The speed is an asymmetric bell u^a (1 - u)^b (a, b drawn from
+    `exponents`; a = b = 2 is min-jerk), so a motion may start slowly and
+    end quickly or the reverse; a random time warp adds speed fluctuations.
+    """
+    from scipy.special import betainc
+
+    a, b = rng.uniform(*exponents, size=2)
+    return betainc(a + 1.0, b + 1.0, _warped_clock(n, rng, warp))
+
+
+def slow_start_profile(n, rate_hz, slow_s, ratio):
+    """Progress 0..1 whose first `slow_s` seconds are `ratio` times slower than the rest.
+
+    Speed: a slow plateau (1/ratio of the main bell's peak, smooth ramps)
+    fading out after slow_s while a min-jerk bell over the remaining time
+    takes over.
+    """
+    t = np.arange(n) / rate_hz
+    T = t[-1]
+
+    def smooth_step(x):
+        x = np.clip(x, 0.0, 1.0)
+        return x * x * (3 - 2 * x)
+
+    rest = np.clip((t - slow_s) / (T - slow_s), 0.0, 1.0)
+    bell = 16 * rest**2 * (1 - rest) ** 2      # min-jerk speed shape, peak 1
+    slow = smooth_step(t / 0.25) * (1 - smooth_step((t - slow_s) / 0.3)) / ratio
+    v = bell + slow
+    prog = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]))])
+    return prog / prog[-1]
 
 
 def _tremor(rng, n, rate_hz, rms, band=(6.0, 12.0)):
@@ -148,10 +189,13 @@ def _tremor(rng, n, rate_hz, rms, band=(6.0, 12.0)):
 def make_demonstration(motions, seed=0, rate_hz=1000.0, tremor_m=1e-4, tremor_deg=0.1,
                        white_m=0.0, white_deg=0.0, dwell_s=(0.2, 1.0), approach_s=(1.0, 2.0),
                        press_s=(0.1, 0.4), final_dwell_s=0.4, retreat=False,
-                       force_range_n=(4.0, 8.0), gripper=None, X_W_contact=None):
+                       force_range_n=(4.0, 8.0), gripper=None, X_W_contact=None,
+                       profile=None):
     """A Demonstration performing `motions` in contact, and its SyntheticTruth.
 
     gripper: optional callable(num_samples) -> gripper_closed array.
+    profile: optional callable(num_samples, rng) -> progress 0..1 of each
+    motion (default: `speed_profile`, min-jerk under a time warp).
     """
     rng = np.random.default_rng(seed)
     dt = 1.0 / rate_hz
@@ -191,7 +235,7 @@ def make_demonstration(motions, seed=0, rate_hz=1000.0, tremor_m=1e-4, tremor_de
         if k > 0:
             hold(R, p, nsamp(rng.uniform(*dwell_s)), f_level)
         n_m = nsamp(m.duration_s)
-        theta = m.theta_end * speed_profile(n_m + 1, rng)[1:]
+        theta = m.theta_end * (profile or speed_profile)(n_m + 1, rng)[1:]
         dR, dp = geometry.exp_se3_matrix(np.broadcast_to(m.twist(), (n_m, 6)), theta)
         starts.append(sum(len(x) for x in ps))
         X_starts.append((R.copy(), p.copy()))
@@ -265,3 +309,33 @@ def long_demonstration(duration_s=30.0, seed=0, rate_hz=1000.0, **kwargs):
         motions.append(m)
         total += m.duration_s + 0.6
     return make_demonstration(motions, seed=seed, rate_hz=rate_hz, **kwargs)
+
+
+def human_like_demonstration(seed, n_motions=None, **kwargs):
+    """1..4 motions with smooth, variable-speed onsets after 0.1-0.4 s dwells.
+
+    As a person demonstrates: each motion starts smoothly from rest with an
+    asymmetric speed profile (`onset_profile`), the dwells between motions
+    are short, and besides the tremor the sensor adds white noise (0.02 mm,
+    0.02 deg per sample).
+    """
+    rng = np.random.default_rng([seed, 13])
+    n = int(rng.integers(1, 5)) if n_motions is None else int(n_motions)
+    opts = dict(dwell_s=(0.1, 0.4), white_m=2e-5, white_deg=0.02, profile=onset_profile)
+    opts.update(kwargs)
+    return make_demonstration(random_motions(rng, n), seed=seed, **opts)
+
+
+def slow_start_insertion(seed, rate_hz=1000.0, **kwargs):
+    """One insertion (a translation along the tool axis) whose first second is
+    5-10x slower than the rest: one motion, one segment (issue 10)."""
+    rng = np.random.default_rng([seed, 17])
+    dist = rng.uniform(0.015, 0.040)
+    dur = 1.0 + rng.uniform(1.0, 2.0)
+    ratio = rng.uniform(5.0, 10.0)
+    d = _unit(np.array([0.0, 0.0, 1.0]) + 0.1 * rng.standard_normal(3))
+    motion = Motion("translation", d, np.zeros(3), float("inf"), dist, dur)
+    opts = dict(white_m=2e-5, white_deg=0.02,
+                profile=lambda n, _rng: slow_start_profile(n, rate_hz, 1.0, ratio))
+    opts.update(kwargs)
+    return make_demonstration([motion], seed=seed, rate_hz=rate_hz, **opts)
