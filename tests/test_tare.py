@@ -56,3 +56,15 @@ def test_a_hardware_trial_reads_zero_in_free_space_only_when_tared(window):
         np.testing.assert_array_equal(result.log["ft_tare"], np.zeros(6))
     assert e.station.hardware.ft_bias == OFFSET      # the caller's experiment is left as it was
     assert dataclasses.is_dataclass(e)
+
+
+@pytest.mark.parametrize("window", [0.0, 0.2])
+def test_a_silent_robot_is_one_line_not_a_traceback(window):
+    from pydrake.lcm import DrakeLcm
+    e = make_experiment(task="peg", direction="reverse", simulated=False,
+                        demonstration=DemonstrationSource(teacher_seed=0),
+                        simulation=SimulationSettings(duration_s=1.0))
+    e.station.hardware.wait_for_first_message_s = 0.1
+    e.station.hardware.tare_window_s = window
+    with pytest.raises(UserError, match="no message from the robot within 0.1 s"):
+        run_hardware_trial(e, lcm=DrakeLcm("memq://"), q0=Q_HOME, realtime_rate=0.0)

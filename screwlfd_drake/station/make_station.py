@@ -119,6 +119,18 @@ def make_station(builder, config: StationConfig = None, hardware=False, *, task=
     return Station(diagram, np.asarray(q0, float), True, lcm=lcm, channels=channels)
 
 
+def initialize_hardware(initialize, wait_s):
+    """initialize() (a Simulator's Initialize), a subscriber's timed-out
+    wait for its first message turned into one line for the user."""
+    try:
+        initialize()
+    except RuntimeError as e:
+        if "Timed out" not in str(e):
+            raise
+        raise UserError(f"no message from the robot within {wait_s:g} s ({e}); are "
+                        "drake-franka-driver, the sensor and the hand bridge running?") from None
+
+
 def wait_for_joint_positions(lcm, channel, timeout_s=5.0):
     """The arm's joint positions from its first status message on `channel`."""
     from drake import lcmt_panda_status

@@ -33,6 +33,7 @@ from screwlfd_drake.errors import UserError
 from screwlfd_drake.station.config import StationConfig
 from screwlfd_drake.station.hardware_station import build_hardware_station
 from screwlfd_drake.station.loopback_driver import build_loopback_driver, publish_first_messages
+from screwlfd_drake.station.make_station import initialize_hardware
 from screwlfd_drake.station.panda import FINGER_OPEN, Q_HOME, make_control_plant
 from screwlfd_drake.station.watchdog import FaultKind, Stream
 
@@ -90,13 +91,7 @@ def record_demonstration(config: StationConfig = None, *, lcm=None, loopback=Fal
         return EventStatus.Succeeded()
 
     simulator.set_monitor(monitor)
-    try:
-        simulator.Initialize()
-    except RuntimeError as e:
-        if "Timed out" not in str(e):
-            raise
-        raise UserError(f"no message from the robot within {hw.wait_for_first_message_s:g} s "
-                        f"({e}); are drake-franka-driver and the sensor running?") from None
+    initialize_hardware(simulator.Initialize, hw.wait_for_first_message_s)
     if on_start is not None:
         on_start()
     t_end = math.inf if duration_s is None else float(duration_s)

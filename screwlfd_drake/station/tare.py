@@ -42,7 +42,7 @@ class Tare:
 def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) -> Tare:
     """The wrench the held-still station reads at joints `q0` (None: where the
     driver reports the arm; see the module docstring)."""
-    from screwlfd_drake.station.make_station import make_station
+    from screwlfd_drake.station.make_station import initialize_hardware, make_station
     hw = config.hardware
     window = hw.tare_window_s
     b = DiagramBuilder()
@@ -56,7 +56,7 @@ def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) ->
     diagram = b.Build()
     simulator = Simulator(diagram)
     station.prepare(simulator)
-    simulator.Initialize()
+    initialize_hardware(simulator.Initialize, hw.wait_for_first_message_s)
     simulator.AdvanceTo(window)
     context = simulator.get_context()
     fault = station.fault(context)

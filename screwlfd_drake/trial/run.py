@@ -136,6 +136,7 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
 
     import numpy as np
 
+    from screwlfd_drake.station.make_station import initialize_hardware
     from screwlfd_drake.station.tare import measure_tare, tared
     skill = skill if skill is not None else learn_experiment_skill(e)
     tare = None
@@ -148,7 +149,8 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
     td = build_diagram(e, skill, hardware=True, lcm=lcm, q0=q0, loopback=loopback)
     td.station.realtime_rate = realtime_rate
     simulator = Simulator(td.diagram)
-    td.initialize(simulator)
+    initialize_hardware(lambda: td.initialize(simulator),
+                        e.station.hardware.wait_for_first_message_s)
 
     class StationFaulted(Exception):
         pass
