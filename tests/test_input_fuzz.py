@@ -249,3 +249,9 @@ def test_negative_force_noise_std_is_refused(tmp_path, monkeypatch, capsys):
 def test_an_empty_experiment_is_refused(tmp_path, monkeypatch, capsys, text):
     err = _run_cli(monkeypatch, capsys, ["run", _experiment(tmp_path, text)])
     assert "empty experiment" in err
+
+
+def test_bench_output_is_checked_before_benchmarking(tmp_path, capsys):
+    assert main(["bench", "-o", str(tmp_path / "nowhere" / "bench.md")]) == 2
+    err = capsys.readouterr().err
+    assert "folder" in err and "does not exist" in err and err.count("\n") == 1

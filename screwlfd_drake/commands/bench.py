@@ -18,6 +18,12 @@ def add_arguments(p):
 
 
 def run(args):
+    if args.output:
+        from pathlib import Path
+        out = Path(args.output)
+        if out.is_dir() or not out.parent.is_dir():
+            raise UserError(f"cannot write {out}: " + ("it is a folder" if out.is_dir() else
+                                                      f"folder {out.parent} does not exist"))
     sections = args.only or SECTIONS
     lines = [f"# screwlfd bench ({time.strftime('%Y-%m-%d %H:%M')})", "",
              f"machine: {platform.machine()}, {platform.processor() or 'cpu'}, "
