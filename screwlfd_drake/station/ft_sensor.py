@@ -18,7 +18,6 @@ class FtSensor(LeafSystem):
     input_ports:
     - reaction_forces   (the plant's, one SpatialForce per joint)
     - X_WE              (abstract RigidTransform, the station's EndEffectorPose)
-    - grasped           (1-vector, >0.5 while an object is held)
     output_ports:
     - wrench_E          (6-vector [tx, ty, tz, fx, fy, fz], Drake's SpatialForce order)
     @endsystem
@@ -31,9 +30,10 @@ class FtSensor(LeafSystem):
 
     A the constant shift S -> E (S and E are welded), M the mass distal to
     the weld and c its centre of mass in E (its weight is compensated like a
-    tared sensor's): the tool's, constant, plus the held object's while `grasped`,
-    at the pose of the active grasp (`set_held_object`, called by the
-    GraspManager on every grasp change; default: the first grasp pose).
+    tared sensor's): the tool's, constant, plus the held object's at the pose
+    of the active grasp while a grasp weld is active. B is a parameter that
+    `set_held_object` sets: the GraspManager calls it on every grasp and
+    release (default: held at the first grasp pose, as every task starts).
     Sampled every `period` (one-step lag, as a real sensor), then biased,
     noised and low-passed per FtSensorConfig. The noise is counter-based, a
     pure function of (config.seed, tick index), so every context, reset or
@@ -67,11 +67,8 @@ class FtSensor(LeafSystem):
         self._reactions = self.DeclareAbstractInputPort(
             "reaction_forces", AbstractValue.Make([SpatialForce()]))
         self._X_WE = self.DeclareAbstractInputPort("X_WE", AbstractValue.Make(RigidTransform()))
-        self._grasped = self.DeclareVectorInputPort("grasped", 1)
-        self._B_tool = _gravity_map(self._tool)
-        # B of the tool and the held object (row-major 6x3), for while grasped.
-        self._held_param = self.DeclareNumericParameter(
-            _basic_vector(self._grasped_B(X_EH).ravel()))
+        # B of the tool and of what it holds, row-major 6x3.
+        self._B_param = self.DeclareNumericParameter(_basic_vector(self._load_B(X_EH).ravel()))
         state = self.DeclareDiscreteState(6)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareStateOutputPort("wrench_E", state)
@@ -83,22 +80,21 @@ class FtSensor(LeafSystem):
             load += m * np.concatenate([[1.0], X_EH @ p_BoBcm])
         return load
 
-    def _grasped_B(self, X_EH):
-        return _gravity_map(self._tool + self.object_load(X_EH))
+    def _load_B(self, X_EH):
+        load = self._tool if X_EH is None else self._tool + self.object_load(X_EH)
+        return _gravity_map(load)
 
     def set_held_object(self, context, X_EH):
-        """The held object is now at X_EH in E (a Simulator monitor may call this)."""
-        context.get_mutable_numeric_parameter(self._held_param).SetFromVector(
-            self._grasped_B(X_EH).ravel())
+        """The held object is now at X_EH in E, or released if None (a
+        Simulator monitor may call this)."""
+        context.get_mutable_numeric_parameter(self._B_param).SetFromVector(
+            self._load_B(X_EH).ravel())
 
     def raw_wrench_E(self, context):
         """The noiseless, unfiltered reading now: -(A r + B g_E)."""
         r = self._reactions.Eval(context)[self._weld_index].get_coeffs()
         g_E = self._X_WE.Eval(context).rotation().matrix().T @ self._g_W
-        if self._grasped.Eval(context)[0] > 0.5:
-            B = context.get_numeric_parameter(self._held_param).value().reshape(6, 3)
-        else:
-            B = self._B_tool
+        B = context.get_numeric_parameter(self._B_param).value().reshape(6, 3)
         return -(self._A @ r + B @ g_E)
 
     def noise(self, tick):

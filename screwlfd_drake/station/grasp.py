@@ -9,8 +9,9 @@ is within reach; on open all are released.
 Constraint activity is a plant parameter, which no system may write during a
 simulation; the manager runs as the Simulator's monitor (after each step),
 which may. Call `install(simulator)` once the simulator exists. Listeners
-(`add_listener`) hear of every activated grasp with the root context, e.g.
-the F/T sensor, which compensates the held object's weight at its grasp pose.
+(`add_listener`) hear of every grasp and release made with a root context,
+e.g. the F/T sensor, which compensates the held object's weight at its grasp
+pose while it is held.
 """
 
 from dataclasses import dataclass
@@ -48,7 +49,7 @@ class GraspManager:
         self._grasped_port = grasped_port
 
     def add_listener(self, on_grasp):
-        """on_grasp(root_context, candidate) after each activation with a root context."""
+        """on_grasp(root_context, candidate or None) after each set_grasp with a root context."""
         self._listeners.append(on_grasp)
 
     def active(self, plant_context):
@@ -60,7 +61,7 @@ class GraspManager:
         listeners if `root_context` is given."""
         for c in self.candidates:
             self._plant.SetConstraintActiveStatus(plant_context, c.constraint_id, c is candidate)
-        if candidate is not None and root_context is not None:
+        if root_context is not None:
             for on_grasp in self._listeners:
                 on_grasp(root_context, candidate)
 
@@ -87,7 +88,7 @@ class GraspManager:
             if candidate is not None:
                 self.set_grasp(plant_context, candidate, root_context)
         elif not want and have:
-            self.set_grasp(plant_context, None)
+            self.set_grasp(plant_context, None, root_context)
 
     def install(self, simulator):
         from pydrake.systems.framework import EventStatus

@@ -123,9 +123,8 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
                                   grasp.candidates[0].X_EH))
     inner.Connect(plant.get_reaction_forces_output_port(), ft.GetInputPort("reaction_forces"))
     inner.Connect(ee.get_output_port(), ft.GetInputPort("X_WE"))
-    inner.Connect(hand.GetOutputPort("grasped"), ft.GetInputPort("grasped"))
     grasp.add_listener(lambda root_context, candidate: ft.set_held_object(
-        ft.GetMyMutableContextFromRoot(root_context), candidate.X_EH))
+        ft.GetMyMutableContextFromRoot(root_context), candidate and candidate.X_EH))
     inner.ExportOutput(ft.get_output_port(), "wrench_E_measured")
     if disturbance_port:
         inner.ExportInput(plant.get_applied_spatial_force_input_port(), "tool.applied_spatial_force")
