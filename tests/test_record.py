@@ -63,7 +63,7 @@ def test_record_reproduces_the_teachers_demonstration(teacher_and_recording):
     force, torque = (demo.force_E - recording.tare[3:], demo.torque_E - recording.tare[:3])
     assert np.abs(got.force_E - force).max() < 1e-2
     assert np.abs(got.torque_E - torque).max() < 1e-3
-    assert "tared over the first 200 ms" in recording.tare_note
+    assert "tared over the first 200 ms" in recording.note
     assert (got.gripper_closed == 1).all()
 
 
@@ -135,3 +135,10 @@ def test_cli_record_bad_input_is_one_line(tmp_path, monkeypatch, capsys, argv, m
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def test_missed_status_messages_are_reported():
+    recording = record_demonstration(loopback=True, duration_s=1.0,
+                                     switches=[StreamSwitch("PANDA_STATUS", 0.5, 0.01)])
+    assert recording.stopped_by == "duration"
+    assert "10 arm status messages were missed" in recording.note

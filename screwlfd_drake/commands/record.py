@@ -64,5 +64,5 @@ def run(args):
     demo = recording.demonstration
     save_demonstration(demo, out)
     print(f"wrote {out}: {demo.num_samples} samples, {demo.duration:.3f} s "
-          f"(stopped by {recording.stopped_by}); {recording.tare_note}")
+          f"(stopped by {recording.stopped_by}); {recording.note}")
     return 0 if not recording.stopped_by.startswith("fault") else 1

@@ -11,7 +11,7 @@ new PANDA_STATUS message (a stamp greater than the last) is one sample:
                         the same stamp arrived in (else the first after it),
                         tared: minus its mean over the first tare_window_s,
                         while the teacher has not started (skipped, and said
-                        so in `tare_note`, if it was not still then)
+                        so in `note`, if it was not still then)
     gripper_closed      the opening below the middle of grasp and open width
 
 The recording stops after `duration_s`, on `stop()` (Ctrl-C sets it) or on a
@@ -46,7 +46,7 @@ class Recording:
     stopped_by: str           # duration | interrupt | fault: <channel ...>
     station_time_s: float
     tare: np.ndarray          # (6,) the wrench removed [tx, ty, tz, fx, fy, fz]
-    tare_note: str            # what the tare did, in one line
+    note: str                 # what the tare did, and any gap, in one line
 
 
 def record_demonstration(config: StationConfig = None, *, lcm=None, loopback=False,
@@ -135,6 +135,11 @@ def _demonstration(logs, hw):
     wrench = logs["wrench_E_measured"][:, j].T
     t = stamps[k] - stamps[k[0]]
     tare, note = _tare(wrench[t < hw.tare_window_s], hw.tare_window_s)
+    # A station that fell behind real time sees only the latest of several messages.
+    missed = int(np.sum(np.maximum(np.round(np.diff(t) / hw.publish_period) - 1, 0)))
+    if missed:
+        note += (f"; {missed} arm status messages were missed (the station fell behind "
+                 f"real time): the demonstration has gaps")
     wrench = wrench - tare
     middle = 0.5 * (hw.grasp_width + 2 * FINGER_OPEN)
     closed = (logs["hand.state"][0, k] < middle).astype(float)
