@@ -8,7 +8,7 @@
   out hand.state             [opening m, grasp commanded 0/1] <- HAND_STATUS
   out fault                  a watchdog.Stream code (0 none), latched
   out fault_kind, fault_age  watchdog.FaultKind code; the stream's age, s
-  out stamps                 each stream's newest message stamp, s
+  out stamps                 the stamps of the three streams' current messages, s
 
 The StreamWatchdog sits between the command inputs and their senders: if
 PANDA_STATUS, FT_SENSOR or HAND_STATUS is older than its max age

@@ -122,6 +122,7 @@ class StreamWatchdog(LeafSystem):
                 stamp[k], arrival[k] = s, t
             elif s < stamp[k] and fault is None:
                 fault = (stream, FaultKind.BACKWARDS, t - arrival[k])
+            # (+0.1 us: an age of exactly max_age, in floating point, is not stale)
             if t - arrival[k] > self._max_age[k] + 1e-7 and fault is None:
                 fault = (stream, FaultKind.STALE, t - arrival[k])
         state.get_mutable_vector(self._stamp).SetFromVector(stamp)
