@@ -168,11 +168,17 @@ def test_mutated_experiments_load_or_fail_in_one_line(monkeypatch, capsys, tree)
 
 @settings(FUZZ, max_examples=250)
 @given(tree=mutated(SWEEPS))
-def test_mutated_sweeps_load_or_fail_in_one_line(tree):
-    try:
-        load_sweep(_write(tree, "sweep.yaml"))
-    except UserError as e:
-        assert "\n" not in str(e)
+def test_mutated_sweeps_load_or_fail_in_one_line(monkeypatch, capsys, tree):
+    import screwlfd_drake.evaluation.backends as backends
+    import screwlfd_drake.evaluation.sweeps as sweeps
+
+    def no_sweep(*args, **kwargs):
+        raise _Loaded()
+    monkeypatch.setattr(backends, "make_backend", lambda *args: None)
+    monkeypatch.setattr(sweeps, "SWEEP_KINDS", {
+        kind: (schema, check, no_sweep) for kind, (schema, check, _) in sweeps.SWEEP_KINDS.items()})
+    _run_cli(monkeypatch, capsys, ["evaluate", str(_write(tree, "sweep.yaml")),
+                                   "-o", str(_TMP / "report")])
 
 
 def test_there_are_seeds():
