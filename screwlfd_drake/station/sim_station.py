@@ -200,15 +200,18 @@ def add_load_compensation(builder, plant, panda):
 
 
 def filter_collisions(plant, scene_graph, panda, held):
-    """The robot never collides with itself; fingers and hand never with what they hold."""
+    """The robot never collides with itself, nor with what it holds.
+
+    A held body is welded below the hand, so no arm link reaches it (none
+    touched it in the peg and battery trials, sampled every 10 steps); the
+    fingers do touch fixtures (peg forward), so robot vs fixture stays.
+    """
     robot = [plant.get_body(i) for m in (panda.arm, panda.hand) for i in plant.GetBodyIndices(m)]
     robot_set = plant.CollectRegisteredGeometries(robot)
     held_set = plant.CollectRegisteredGeometries(held)
-    hand_set = plant.CollectRegisteredGeometries(
-        [plant.get_body(i) for i in plant.GetBodyIndices(panda.hand)])
     manager = scene_graph.collision_filter_manager()
     manager.Apply(CollisionFilterDeclaration().ExcludeWithin(robot_set)
-                  .ExcludeBetween(hand_set, held_set))
+                  .ExcludeBetween(robot_set, held_set))
 
 
 def make_simulator(diagram, station, root_context=None):
