@@ -61,7 +61,8 @@ def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) ->
     context = simulator.get_context()
     fault = station.fault(context)
     if fault is not None:
-        raise UserError(f"cannot tare the F/T sensor: {fault}")
+        raise UserError(f"cannot tare the F/T sensor: {fault}; is its driver running, and does "
+                        "it stamp each message (utime / timestamp, microseconds)?")
     # The first ticks may still show the subscribers' initial messages.
     w = logger.FindLog(context).data()[:, 2:].T
     if len(w) < 10:
