@@ -11,4 +11,6 @@ demonstration:
   unfinished: 1.0
 randomization_seed: 1
 simulation:
-  duration_s: 200
+  # Five turns to back out, not the M8's four: 4.08 turns took 152.6 s there,
+  # this one's five (seed 1) 189.9 s.
+  duration_s: 250
