@@ -56,8 +56,9 @@ def build_controller_for_skill(skill, direction, config=None):
     Forward runs skill.forward_dmp with a guarded approach along the
     demonstrated approach axis (skill.approach_axis_E), then the primitives.
     When the skill's alignment check found the approach blocked, the spiral
-    search first turns the tool's z axis onto the insertion direction (see
-    `insertion_direction_W`). Reverse runs the negated primitives in reverse
+    search first turns the tool's z axis toward the insertion direction (see
+    `insertion_direction_W`), by at most the tilt the alignment check
+    measured (`measured_tilt_rad`). Reverse runs the negated primitives in reverse
     order, then skill.reverse_dmp.
     """
     config = ControllerConfig() if config is None else config
@@ -69,15 +70,25 @@ def build_controller_for_skill(skill, direction, config=None):
         return build_controller("forward", skill.primitives, skill.forward_dmp, config,
                                 needs_alignment=skill.needs_alignment,
                                 insertion_direction_W=direction_W,
-                                approach_axis_E=skill.approach_axis_E, entrance_point_W=entrance_W)
+                                approach_axis_E=skill.approach_axis_E, entrance_point_W=entrance_W,
+                                max_realignment_rad=measured_tilt_rad(skill))
     return build_controller("reverse", skill.reverse_primitives(), skill.reverse_dmp, config)
 
 
-# The re-alignment corrects a small tilt of the tool's axis against the
-# insertion; a first contact motion further off the tool's axis than this is
-# no insertion along it (the battery's slide along the channel after the
-# cell is set down): turning the tool onto it would re-orient the held object.
+# A first contact motion further off the tool's axis than this is no
+# insertion along it (the battery's slide along the channel after the cell is
+# set down): the search then keeps the orientation and looks for the
+# demonstrated entrance depth instead.
 MAX_REALIGNMENT_RAD = np.pi / 4
+
+
+def measured_tilt_rad(skill):
+    """The angle between the approach and the motion after contact, acos(alignment_cosine).
+
+    The re-alignment corrects a tilt no larger than this: the evidence the
+    alignment check has for one (0 when the motion was blocked outright).
+    """
+    return float(np.arccos(np.clip(skill.alignment_cosine, -1.0, 1.0)))
 
 
 def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD):
@@ -95,7 +106,8 @@ def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD):
 
 
 def build_controller(direction, primitives, dmp, config=ControllerConfig(), needs_alignment=False,
-                     insertion_direction_W=None, approach_axis_E=None, entrance_point_W=None):
+                     insertion_direction_W=None, approach_axis_E=None, entrance_point_W=None,
+                     max_realignment_rad=np.pi):
     """The controller Diagram for one direction of a skill (ports in the module docstring).
 
     primitives: in execution order, `learning.screw_fit.Primitive`s (or
@@ -113,6 +125,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     the DMP ends (None: no guarded approach).
     entrance_point_W: forward only, where the first primitive started in the
     demonstration, for SpiralSearch (None: the search ends on a drop only).
+    max_realignment_rad: the largest turn of the tool's z axis the search
+    makes toward insertion_direction_W.
     """
     if direction not in ("forward", "reverse"):
         raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -171,13 +185,14 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         wire(generator, "theta_measured", supervisor, "theta_measured")
         if needs_alignment or early_stall is not None:
             spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt,
-                                                            entrance_point_W))
+                                                       entrance_point_W, max_realignment_rad))
             wrench_inputs.append((spiral, "wrench_E"))
             measured_inputs.append((spiral, "X_WE_measured"))
             b.Connect(selected, spiral.GetInputPort("X_WE_start"))
             wire(supervisor, "spiral_enable", spiral, "enable")
             wire(spiral, "status", supervisor, "spiral_status")
             wire(spiral, "X_WE_desired", selector, "X_WE_spiral")
+            wire(spiral, "realignment_E", generator, "realignment_E")
     else:
         prober = add("release_prober", ReleaseProber(config.probing, dt))
         wire(progress, "load", prober, "load")

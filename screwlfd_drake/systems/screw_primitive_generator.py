@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.systems._pose import axis_angle_matrix, make_pose, pose_to_vector
+from screwlfd_drake.systems._pose import axis_angle_matrix, make_pose, pose_to_vector, rotvec_matrix
 
 
 class _Axis:
@@ -29,17 +29,25 @@ class _Axis:
 
 
 class _Latch(NamedTuple):
-    """The latched primitive and its start pose T0; one discrete-state vector in this field order."""
+    """The latched primitive and its start; one discrete-state vector in this field order.
+
+    The twist runs in the frame P = (R0, p0); the tool's rotation in P is
+    R_PE, the identity unless the tool was realigned (then T0 = (R0 R_PE, p0)).
+    """
 
     epoch: int                # the latched primitive_epoch; -1 before the first
     index: int                # the latched primitive_index
-    R0: np.ndarray            # 3x3, T0's rotation (stored row-major)
+    R0: np.ndarray            # 3x3, R_WP (stored row-major)
     p0: np.ndarray            # T0's translation
+    realigned: bool           # R_PE is not the identity
+    R_PE: np.ndarray          # 3x3 (None when not realigned)
 
     @classmethod
     def read(cls, context, index):
         v = context.get_discrete_state(index).get_value()
-        return cls(int(v[0]), int(v[1]), v[2:11].reshape(3, 3), v[11:14])
+        realigned = bool(v[14])
+        return cls(int(v[0]), int(v[1]), v[2:11].reshape(3, 3), v[11:14], realigned,
+                   v[15:24].reshape(3, 3) if realigned else None)
 
     @staticmethod
     def read_epoch(context, index):
@@ -47,8 +55,12 @@ class _Latch(NamedTuple):
         return context.get_discrete_state(index).GetAtIndex(0)
 
     @staticmethod
-    def vector(epoch, index, X0):
-        return np.concatenate([[epoch, index], pose_to_vector(X0)])
+    def vector(epoch, index, X0, R_PE=None):
+        """The latch of T0 = X0 whose tool is turned by R_PE in the twist's frame (None: not)."""
+        if R_PE is None:
+            return np.concatenate([[epoch, index], pose_to_vector(X0), [0.0], np.eye(3).ravel()])
+        R_WP = X0.rotation().matrix() @ R_PE.T
+        return np.concatenate([[epoch, index], R_WP.ravel(), X0.translation(), [1.0], R_PE.ravel()])
 
 
 class ScrewPrimitiveGenerator(LeafSystem):
@@ -82,14 +94,21 @@ class ScrewPrimitiveGenerator(LeafSystem):
     - primitive_epoch: a counter; each change starts primitive_index anew.
     - rewind_angle: phi >= 0, turns the tool back about the screw axis by
       phi without moving along it (the open-gripper rotation of a regrasp).
-    - X_WE_desired: T0 exp(xi theta) R_axis(-phi); T0 itself while no
-      primitive has been latched (identity before the first epoch).
+    - realignment_E: optional 3-vector r, a rotation vector in the tool
+      frame by which the tool was turned before the primitives (SpiralSearch's
+      re-alignment); read at each latch. Unconnected or zero: none.
+    - X_WE_desired: P exp(xi theta) R_axis(-phi) R_PE with P = T0 R_PE^T
+      and R_PE = exp([r]) (the identity without a re-alignment): the twist
+      keeps the world direction it had before the tool was turned; T0
+      itself while no primitive has been latched (identity before the first
+      epoch).
     - axis_E: 6-vector [s_E, q_E], the latched primitive's axis expressed in
-      the measured EE frame; for a translation q_E = 0 (moments about E).
+      the measured EE frame (the axis P s in W); for a translation q_E = 0
+      (moments about E).
     - rotation: the rotation about the axis since T0 was latched, theta for
       screw primitives and 0 for translations (the regrasp trigger).
     - theta_measured: the progress the measured pose has made from T0: the
-      displacement along s (translation) or the rotation about s (screw,
+      displacement along P s (translation) or the rotation about it (screw,
       in (-pi, pi]).
       Unlike theta it excludes what the admittance took back, so it tells a
       blocked primitive from one that moved.
@@ -116,6 +135,7 @@ class ScrewPrimitiveGenerator(LeafSystem):
         self._index = self.DeclareVectorInputPort("primitive_index", 1)
         self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
         self._rewind = self.DeclareVectorInputPort("rewind_angle", 1)
+        self._realignment = self.DeclareVectorInputPort("realignment_E", 3)
         self._latch = self.DeclareDiscreteState(_Latch.vector(-1, 0, RigidTransform()))
         latch_ticket = self.discrete_state_ticket(self._latch)
         theta_ticket = self.input_port_ticket(self._theta.get_index())
@@ -139,16 +159,25 @@ class ScrewPrimitiveGenerator(LeafSystem):
         index = min(max(int(self._index.Eval(context)[0]), 0), len(self._axes) - 1)
         follows = latch.epoch >= 0 and index != latch.index
         X0 = (self._measured if follows else self._start).Eval(context)
-        state.get_mutable_vector(self._latch).SetFromVector(_Latch.vector(int(epoch), index, X0))
+        state.get_mutable_vector(self._latch).SetFromVector(
+            _Latch.vector(int(epoch), index, X0, self._realignment_rotation(context)))
+
+    def _realignment_rotation(self, context):
+        """R_PE = exp([r]) of the realignment_E input, or None for none."""
+        if not self._realignment.HasValue(context):
+            return None
+        r = self._realignment.Eval(context)
+        return rotvec_matrix(r) if r.any() else None
 
     def _latched(self, context):
-        """(active, axis, R0, p0) of the latched primitive."""
+        """(latch, axis) of the latched primitive."""
         latch = _Latch.read(context, self._latch)
-        return latch.epoch >= 0, self._axes[latch.index], latch.R0, latch.p0
+        return latch, self._axes[latch.index]
 
     def _calc_desired(self, context, output):
-        active, axis, R0, p0 = self._latched(context)
-        if not active:
+        latch, axis = self._latched(context)
+        R0, p0 = latch.R0, latch.p0
+        if latch.epoch < 0:
             output.set_value(make_pose(R0, p0))
             return
         R, p = axis.motion(self._theta.Eval(context)[0])
@@ -158,10 +187,13 @@ class ScrewPrimitiveGenerator(LeafSystem):
             Rb = axis_angle_matrix(axis.s, -phi)
             p = p + R @ (axis.q - Rb @ axis.q)
             R = R @ Rb
+        if latch.realigned:
+            R = R @ latch.R_PE
         output.set_value(make_pose(R0 @ R, p0 + R0 @ p))
 
     def _calc_axis(self, context, output):
-        _, axis, R0, p0 = self._latched(context)
+        latch, axis = self._latched(context)
+        R0, p0 = latch.R0, latch.p0
         X_WE = self._measured.Eval(context)
         R_EW = X_WE.rotation().matrix().T
         s_E = R_EW @ (R0 @ axis.s)
@@ -173,14 +205,17 @@ class ScrewPrimitiveGenerator(LeafSystem):
         output.SetFromVector(np.concatenate([s_E, q_E]))
 
     def _calc_rotation(self, context, output):
-        _, axis, _, _ = self._latched(context)
+        _, axis = self._latched(context)
         output.SetAtIndex(0, self._theta.Eval(context)[0] if axis.screw else 0.0)
 
     def _calc_theta_measured(self, context, output):
-        _, axis, R0, p0 = self._latched(context)
+        latch, axis = self._latched(context)
+        R0, p0 = latch.R0, latch.p0
         X_WE = self._measured.Eval(context)
         if axis.screw:
             R = R0.T @ X_WE.rotation().matrix()
+            if latch.realigned:
+                R = R @ latch.R_PE.T
             # Rotation about s: the angle of R's twist part, robust at any angle.
             c = np.trace(R) - axis.s @ R @ axis.s  # 2 cos(angle) for a pure rotation about s
             sn = axis.s @ np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])

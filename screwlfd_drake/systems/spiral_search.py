@@ -121,6 +121,7 @@ class SpiralSearch(LeafSystem):
     - offset_S
     - status
     - done
+    - realignment_E
     @endsystem
 
     - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
@@ -135,11 +136,15 @@ class SpiralSearch(LeafSystem):
       orthogonal to the approach axis z_S, and the pressing depth along it.
     - status: a `SpiralStatus` (SEARCHING, FOUND, EXHAUSTED).
     - done: a `Flag`, ON once found.
+    - realignment_E: 3-vector, the alignment turn as a rotation vector in the
+      tool frame at the start, R_W0^T r (zero before the first start): the
+      ScrewPrimitiveGenerator keeps its twists' world directions across it.
 
     Phases, one per tick while SEARCHING:
     - align (the first align_duration_s): R_WS = exp(f r) R_W0 with f rising
       linearly from 0 to 1, r the smallest turn of the tool's z onto
-      `insertion_direction_W` (none for None); p_WS = p_W0.
+      `insertion_direction_W` (none for None), shortened to at most
+      `max_realignment_rad`; p_WS = p_W0.
     - press (every tick after): unless the push is low,
       depth += clamp(press_gain (press_force_N - push), +-press_max_speed) dt.
       The push is low when armed and below termination_force_N, or when the
@@ -154,8 +159,9 @@ class SpiralSearch(LeafSystem):
     """
 
     def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3,
-                 entrance_point_W=None):
+                 entrance_point_W=None, max_realignment_rad=math.pi):
         super().__init__()
+        self._max_turn = float(max_realignment_rad)
         self._entrance = None if entrance_point_W is None else np.asarray(entrance_point_W, float)
         self._c = config
         self._dt = period_s
@@ -179,6 +185,8 @@ class SpiralSearch(LeafSystem):
         self.DeclareStateOutputPort("offset_S", self._offset)
         self.DeclareStateOutputPort("status", self._status)
         self.DeclareStateOutputPort("done", self._done)
+        self.DeclareVectorOutputPort("realignment_E", 3, self._calc_realignment,
+                                     {self.discrete_state_ticket(self._frame)})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
@@ -209,6 +217,9 @@ class SpiralSearch(LeafSystem):
         X = self._start.Eval(context)
         R = X.rotation().matrix()
         turn = np.zeros(3) if self._direction is None else alignment_rotation(R, self._direction)
+        angle = np.linalg.norm(turn)
+        if angle > self._max_turn:
+            turn = turn * (self._max_turn / angle)
         frame = _Frame.start(X, turn).aligned(0.0)
         frame.write(state, self._frame)
         # depth0 is measured when the alignment ends.
@@ -265,6 +276,10 @@ class SpiralSearch(LeafSystem):
             return False
         z_S = _Axis.read(context, self._axis).z_S
         return z_S @ (self._measured.Eval(context).translation() - self._entrance) >= -self._c.drop_travel_m
+
+    def _calc_realignment(self, context, output):
+        frame = _Frame.read(context, self._frame)
+        output.SetFromVector(frame.R_W0.T @ frame.turn_W)
 
     def _calc_pose(self, context, output):
         if context.get_discrete_state(self._done).GetAtIndex(0) == _ON:
