@@ -13,7 +13,8 @@ the few microseconds Drake takes to dispatch each Python callback).
 Beside each task, in the same run: the station alone, its joint command held
 at q0 and no controller (the ceiling a trial can reach), and once, a bare
 arm, the same Panda and hand with no task objects and no Python systems
-(the ceiling of the station). Quick: the peg only, 8 s of each trial.
+(the ceiling of the station). Quick: the peg only, each trial cut after 8 s
+(+1 s guard), so it ends unjudged (reason none) unless the skill ended first.
 """
 
 import time
