@@ -64,14 +64,18 @@ def build_controller_for_skill(skill, direction, config=None):
     config = ControllerConfig() if config is None else config
     if direction == "forward":
         direction_W = insertion_direction_W(skill)
-        # No insertion along the tool axis: the search looks for the depth the
-        # demonstrated first primitive started at (SpiralSearch).
-        entrance_W = np.asarray(skill.contact_p, float) if direction_W is None else None
+        # The search is over once the tool is at the depth the demonstrated
+        # first primitive started at (an object set down, no insertion along
+        # the tool axis) or a drop's travel past it (an insertion the approach
+        # already went into, SpiralSearch).
+        travel = config.spiral.drop_travel_m
         return build_controller("forward", skill.primitives, skill.forward_dmp, config,
                                 needs_alignment=skill.needs_alignment,
                                 insertion_direction_W=direction_W,
-                                approach_axis_E=skill.approach_axis_E, entrance_point_W=entrance_W,
-                                max_realignment_rad=measured_tilt_rad(skill))
+                                approach_axis_E=skill.approach_axis_E,
+                                entrance_point_W=np.asarray(skill.contact_p, float),
+                                max_realignment_rad=measured_tilt_rad(skill),
+                                past_entrance_m=-travel if direction_W is None else travel)
     return build_controller("reverse", skill.reverse_primitives(), skill.reverse_dmp, config)
 
 
@@ -107,7 +111,7 @@ def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD):
 
 def build_controller(direction, primitives, dmp, config=ControllerConfig(), needs_alignment=False,
                      insertion_direction_W=None, approach_axis_E=None, entrance_point_W=None,
-                     max_realignment_rad=np.pi):
+                     max_realignment_rad=np.pi, past_entrance_m=None):
     """The controller Diagram for one direction of a skill (ports in the module docstring).
 
     primitives: in execution order, `learning.screw_fit.Primitive`s (or
@@ -124,7 +128,9 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     approach_axis_E: forward only, the EE axis of the guarded approach after
     the DMP ends (None: no guarded approach).
     entrance_point_W: forward only, where the first primitive started in the
-    demonstration, for SpiralSearch (None: the search ends on a drop only).
+    demonstration, for SpiralSearch (None: the search ends on a drop only);
+    past_entrance_m: how far past its depth the tool must be for the search
+    to count as found (SpiralSearch's default: drop_travel_m short of it).
     max_realignment_rad: the largest turn of the tool's z axis the search
     makes toward insertion_direction_W.
     """
@@ -185,7 +191,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         wire(generator, "theta_measured", supervisor, "theta_measured")
         if needs_alignment or early_stall is not None:
             spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt,
-                                                       entrance_point_W, max_realignment_rad))
+                                                       entrance_point_W, max_realignment_rad,
+                                                       past_entrance_m))
             wrench_inputs.append((spiral, "wrench_E"))
             measured_inputs.append((spiral, "X_WE_measured"))
             b.Connect(selected, spiral.GetInputPort("X_WE_start"))

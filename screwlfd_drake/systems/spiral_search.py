@@ -148,8 +148,8 @@ class SpiralSearch(LeafSystem):
     - press (every tick after): unless the push is low,
       depth += clamp(press_gain (press_force_N - push), +-press_max_speed) dt.
       The push is low when armed and below termination_force_N, or when the
-      tool is within drop_travel_m of the depth of `entrance_point_W` along
-      z_S. Armed: the push has reached press_force_N, or the tool has
+      tool is `past_entrance_m` or further beyond the depth of
+      `entrance_point_W` along z_S (negative: short of it). Armed: the push has reached press_force_N, or the tool has
       advanced drop_travel_m along z_S since the alignment.
     - sample (every 1 / rate_hz): termination_stable_samples consecutive
       low samples: FOUND. A sample that is not low places spiral point k at
@@ -159,8 +159,9 @@ class SpiralSearch(LeafSystem):
     """
 
     def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3,
-                 entrance_point_W=None, max_realignment_rad=math.pi):
+                 entrance_point_W=None, max_realignment_rad=math.pi, past_entrance_m=None):
         super().__init__()
+        self._past_entrance = -config.drop_travel_m if past_entrance_m is None else past_entrance_m
         self._max_turn = float(max_realignment_rad)
         self._entrance = None if entrance_point_W is None else np.asarray(entrance_point_W, float)
         self._c = config
@@ -275,7 +276,7 @@ class SpiralSearch(LeafSystem):
         if self._entrance is None:
             return False
         z_S = _Axis.read(context, self._axis).z_S
-        return z_S @ (self._measured.Eval(context).translation() - self._entrance) >= -self._c.drop_travel_m
+        return z_S @ (self._measured.Eval(context).translation() - self._entrance) >= self._past_entrance
 
     def _calc_realignment(self, context, output):
         frame = _Frame.read(context, self._frame)

@@ -34,8 +34,9 @@ def test_realignment_is_the_smallest_turn(rpy):
     assert angle == pytest.approx(math.acos(np.clip(R0[2, 2], -1, 1)), abs=1e-9)
 
 
-def make(push_N, config=CONFIG, entrance_point_W=None):
-    system = SpiralSearch(config, insertion_direction_W=DOWN, entrance_point_W=entrance_point_W)
+def make(push_N, config=CONFIG, entrance_point_W=None, past_entrance_m=None):
+    system = SpiralSearch(config, insertion_direction_W=DOWN, entrance_point_W=entrance_point_W,
+                          past_entrance_m=past_entrance_m)
     simulator, context = simulator_for(system)
     system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -push_N)))
     system.GetInputPort("X_WE_start").FixValue(context, START)
@@ -194,6 +195,22 @@ def test_a_tool_held_above_the_demonstrated_entrance_depth_searches_on():
     advance_ticks(simulator, 1000 + 5000)
     assert value(system, context, "status") == SpiralStatus.SEARCHING
     assert np.linalg.norm(value(system, context, "offset_S")[:2]) > 0
+
+
+@pytest.mark.parametrize("past_m, found", [(1.1 * CONFIG.drop_travel_m, True),
+                                           (0.9 * CONFIG.drop_travel_m, False),
+                                           (0.0, False)])
+def test_an_insertion_already_a_drop_past_the_entrance_needs_no_search(past_m, found):
+    # An axial insertion whose approach went straight in and met the floor:
+    # the tool stands past the demonstrated entrance by more than a drop's
+    # travel, pressing; at the entrance or less deep (a surface beside the
+    # hole) it searches on.
+    entrance = START.translation() - past_m * DOWN
+    system, simulator, context = make(push_N=CONFIG.press_force_N + 1.0, entrance_point_W=entrance,
+                                      past_entrance_m=CONFIG.drop_travel_m)
+    advance_ticks(simulator, 1000 + 2500)
+    status = SpiralStatus.FOUND if found else SpiralStatus.SEARCHING
+    assert value(system, context, "status") == status
 
 
 def test_a_push_that_settles_just_below_the_termination_force_is_no_drop():
