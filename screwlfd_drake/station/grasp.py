@@ -82,7 +82,9 @@ class GraspManager:
         plant_context = self._plant.GetMyMutableContextFromRoot(root_context)
         want = self._grasped_port.Eval(
             self._grasped_port.get_system().GetMyContextFromRoot(root_context))[0] > 0.5
-        have = self.active(plant_context)
+        # Runs every step: stop at the first active weld (a screw has ~18).
+        status = self._plant.GetConstraintActiveStatus
+        have = any(status(plant_context, c.constraint_id) for c in self.candidates)
         if want and not have:
             candidate = self.nearest(plant_context)
             if candidate is not None:
