@@ -31,7 +31,7 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 @dataclass
 class AweConfig:
     # Chosen once on the synthetic generator (30 seeds), never on the
-    # evaluation demos (segmentation_eval.choose_hyperparameters): the best
+    # evaluation demos (evaluation.segmentation.choose_hyperparameters): the best
     # mean F1@0.5 s (0.46 at 0.5 mm / 0.5 deg; 0.25: 0.41, 1: 0.38).
     tolerance_translation_m: float = 0.0005
     tolerance_rotation_deg: float = 0.5

@@ -28,7 +28,7 @@ from screwlfd_drake.baselines.segmentation_pipeline import demonstration_segment
 @dataclass
 class HgsConfig:
     # Chosen once on the synthetic generator (30 seeds), never on the
-    # evaluation demos (segmentation_eval.choose_hyperparameters): the best
+    # evaluation demos (evaluation.segmentation.choose_hyperparameters): the best
     # mean F1@0.5 s, ties by the lower VI. F1@0.5 is 1.00 from 0.05 to 2 mm
     # (deg), VI lowest at 0.05; 0.025 falls apart (F1 0.32): below the
     # smoothed tremor.

@@ -41,7 +41,7 @@ from screwlfd_drake.learning.direction_features import direction_features
 @dataclass
 class KtsConfig:
     # Chosen once on the synthetic generator (30 seeds), never on the
-    # evaluation demos (segmentation_eval.choose_hyperparameters): the best
+    # evaluation demos (evaluation.segmentation.choose_hyperparameters): the best
     # mean F1@0.5 s (0.98 at C = 3; 1: 0.96, 10: 0.63).
     penalty: float = 3.0            # C
     max_change_points: int = 30     # m_max per grasped interval

@@ -220,7 +220,7 @@ def plot_f1(scores, f, column="f1_0.2"):
 # A tolerance k is k mm in translation and k deg in rotation (the paper pairs
 # 0.2 mm with 0.2 deg for small motions too). A grid whose best value was at
 # its edge was extended until it was not (HGS: down to 0.025).
-# `python -m screwlfd_drake.evaluation.segmentation choose` (30 seeds, ~2 min) chose
+# `screwlfd evaluate experiments/segmentation_hyperparameters.yaml` (30 seeds, ~2 min) chose
 # HGS 0.05, KTS 3, AWE 0.5: the defaults of HgsConfig, KtsConfig, AweConfig.
 CANDIDATES = {
     "hgs": ("tolerance", (0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0)),
@@ -270,29 +270,3 @@ def sensitivity(name, tasks=TASK_NAMES, seeds=range(5), progress=None):
     fns = {f"{name} {param}={v:g}": baseline_with(name, v) for v in values}
     scores = evaluate(fns, list(tasks), list(seeds), progress)
     return _table(scores, None, list(fns))
-
-
-def main(argv=None):
-    """`python -m screwlfd_drake.evaluation.segmentation choose [N] | sensitivity NAME`."""
-    import argparse
-
-    p = argparse.ArgumentParser(prog="python -m screwlfd_drake.evaluation.segmentation")
-    sub = p.add_subparsers(dest="what", required=True)
-    c = sub.add_parser("choose", help="the hyperparameter search on synthetic demos 0..N-1")
-    c.add_argument("n", nargs="?", type=int, default=30)
-    s = sub.add_parser("sensitivity", help="every candidate of one baseline on the bundled demos")
-    s.add_argument("name", choices=sorted(CANDIDATES))
-    args = p.parse_args(argv)
-    t0 = time.perf_counter()
-    if args.what == "choose":
-        for name, (param, rows, chosen) in choose_hyperparameters(range(args.n)).items():
-            print(f"{name}: {param} chosen {chosen:g} (synthetic seeds 0..{args.n - 1})")
-            for v, f1, vi in rows:
-                print(f"  {param} {v:g}: mean F1@0.5 {f1:.3f}, mean VI {vi:.3f}")
-    else:
-        print("\n".join(sensitivity(args.name)))
-    print(f"{time.perf_counter() - t0:.0f} s")
-
-
-if __name__ == "__main__":
-    main()

@@ -8,6 +8,9 @@ registered in `SWEEP_KINDS`:
   files segmentation.md (the paper-style table), segmentation.csv (one row
   per method x demonstration), segmentation.png (boundary F1 at 0.2 s per
   method per task).
+- `segmentation_hyperparameters`: the segmentation baselines' candidate
+  values on synthetic demonstrations and the choice (field baselines,
+  synthetic_seeds, sensitivity); file hyperparameters.md.
 - `trials`: methods x tasks x directions x complete/unfinished x teacher
   seeds x randomization seeds of simulated trials (evaluation/trials.py);
   files trials.jsonl (every finished trial, appended as it finishes: a rerun
@@ -135,8 +138,47 @@ def trial_report_only(out_dir):
 # kind -> (schema, check(sweep, label), run(sweep, out_dir, command, options) -> files)
 
 
+@dataclass
+class HyperparameterSweep:
+    """The baselines' hyperparameter choice on synthetic demonstrations 0..synthetic_seeds-1,
+    and, with `sensitivity`, every candidate value scored on the bundled ones."""
+
+    kind: str = "segmentation_hyperparameters"
+    baselines: List[str] = field(default_factory=lambda: sorted(ev.CANDIDATES))
+    synthetic_seeds: int = 30
+    sensitivity: bool = False
+
+
+def check_hyperparameter_sweep(sweep, label):
+    _check_list(label, "baselines", sweep.baselines, sorted(ev.CANDIDATES))
+    if sweep.synthetic_seeds < 1:
+        raise UserError(f"{label}: synthetic_seeds: must be at least 1")
+
+
+def run_hyperparameter_sweep(sweep, out_dir, command, options=None):
+    """hyperparameters.md: per baseline the candidates' mean F1@0.5 and VI, and the choice."""
+    lines = ["# Segmentation baselines: hyperparameters", "",
+             f"Produced by `{command}`: each candidate on synthetic demonstrations "
+             f"0..{sweep.synthetic_seeds - 1}; chosen: the highest mean F1@0.5 s, ties (within "
+             "0.01) broken by the lower mean VI.", ""]
+    chosen = ev.choose_hyperparameters(range(sweep.synthetic_seeds), tuple(sweep.baselines))
+    for name, (param, rows, value) in chosen.items():
+        lines += [f"## {name}: {param} {value:g}", "", f"| {param} | mean F1@0.5 | mean VI |",
+                  "|---|---|---|"]
+        lines += [f"| {v:g} | {f1:.3f} | {vi:.3f} |" for v, f1, vi in rows]
+        lines.append("")
+        if sweep.sensitivity:
+            lines += [f"Every {param} of {name} on the bundled demonstrations:", "",
+                      *ev.sensitivity(name), ""]
+    report = "\n".join(lines)
+    print(report)
+    return {"hyperparameters.md": (report, False)}
+
+
 SWEEP_KINDS = {
     "segmentation": (SegmentationSweep, check_segmentation_sweep, run_segmentation_sweep),
+    "segmentation_hyperparameters": (HyperparameterSweep, check_hyperparameter_sweep,
+                                     run_hyperparameter_sweep),
     "trials": (TrialSweep, check_trial_sweep, run_trial_sweep),
 }
 

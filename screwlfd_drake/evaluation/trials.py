@@ -29,9 +29,9 @@ from typing import Dict, List, Optional
 
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.evaluation import trial_rows
-from screwlfd_drake.evaluation.trial_rows import RowWriter, cell_of, is_error, trial_key
+from screwlfd_drake.evaluation.trial_rows import RowWriter, is_error, trial_key
 from screwlfd_drake.paths import EXPERIMENTS_DIR
-from screwlfd_drake.tasks import TASK_NAMES, demonstrated_task, task_info
+from screwlfd_drake.tasks import ALL_TASK_NAMES, TASK_NAMES, demonstrated_task, task_info
 from screwlfd_drake.teacher import cache
 from screwlfd_drake.trial.scenario import (DIRECTIONS, METHODS, DemonstrationSource,
                                            load_experiment, validate)
@@ -69,7 +69,7 @@ def check(sweep: TrialSweep, label):
     def bad(name, message):
         raise UserError(f"{label}: {name}: {message}")
 
-    for name, values, known in (("methods", sweep.methods, METHODS), ("tasks", sweep.tasks, TASK_NAMES),
+    for name, values, known in (("methods", sweep.methods, METHODS), ("tasks", sweep.tasks, ALL_TASK_NAMES),
                                 ("directions", sweep.directions, DIRECTIONS),
                                 ("demonstrations", sweep.demonstrations, DEMONSTRATIONS)):
         if not values:

@@ -1,5 +1,3 @@
-# PENDING: move to experiments/novel_objects.yaml once evaluation/trials.check accepts
-# the registry's variants (tasks: checked against ALL_TASK_NAMES, not TASK_NAMES).
 # Generalization to novel objects (the paper's Section "Generalization to
 # Novel Objects", beyond it with a second screw pitch): each task's skill is
 # learned once from the ORIGINAL task's complete teacher demonstration
