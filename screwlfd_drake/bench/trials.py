@@ -71,20 +71,13 @@ def _timed(advance, timer, sim_s=None):
 
 def run_timed_trial(e, skill):
     """(TrialResult, Run) of one trial built under a CallbackTimer."""
-    from pydrake.systems.analysis import Simulator
     from screwlfd_drake.trial.diagram import build_diagram
-    from screwlfd_drake.trial.result import ReleaseJudge, judge_simulated
-    from screwlfd_drake.trial.run import advance_until_skill_ends
+    from screwlfd_drake.trial.result import judge_simulated
+    from screwlfd_drake.trial.run import advance_until_skill_ends, start_simulated_trial
 
     with CallbackTimer() as timer:
         td = build_diagram(e, skill)
-    simulator = Simulator(td.diagram)
-    td.initialize(simulator)
-    judge = ReleaseJudge(td)
-
-    def on_step(root_context):
-        td.station.on_step(root_context)
-        judge.on_step(root_context)
+    simulator, judge, on_step = start_simulated_trial(td)
 
     def advance():
         # The 1 s guard past the duration is the loop's (trial/run.py).

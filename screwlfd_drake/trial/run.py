@@ -92,13 +92,9 @@ def advance_until_skill_ends(simulator, controller, duration_s, on_step=None, pr
     return time.perf_counter() - start
 
 
-def run_trial(e: Experiment, skill=None, html=None, progress=False):
-    """Simulates one experiment; returns its TrialResult (html: write a Meshcat replay)."""
-    skill = skill if skill is not None else learn_experiment_skill(e)
-    meshcat = None
-    if html or live_viewer():
-        meshcat = make_meshcat()
-    td = build_diagram(e, skill, meshcat=meshcat)
+def start_simulated_trial(td):
+    """(simulator, judge, on_step) of a built simulated trial: initialized, with
+    the per-step work (grasp welds, the release judgement) for the loop."""
     simulator = Simulator(td.diagram)
     td.initialize(simulator)
     judge = ReleaseJudge(td)
@@ -107,6 +103,17 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False):
         td.station.on_step(root_context)
         judge.on_step(root_context)
 
+    return simulator, judge, on_step
+
+
+def run_trial(e: Experiment, skill=None, html=None, progress=False):
+    """Simulates one experiment; returns its TrialResult (html: write a Meshcat replay)."""
+    skill = skill if skill is not None else learn_experiment_skill(e)
+    meshcat = None
+    if html or live_viewer():
+        meshcat = make_meshcat()
+    td = build_diagram(e, skill, meshcat=meshcat)
+    simulator, judge, on_step = start_simulated_trial(td)
     if td.station.visualizer is not None:
         td.station.visualizer.StartRecording()
     wall = advance_until_skill_ends(simulator, td.controller, e.simulation.duration_s, on_step,
