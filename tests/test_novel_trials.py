@@ -44,8 +44,8 @@ def _near_the_stop(name, xy):
         def default_object_pose(self):
             return RigidTransform([xy[0], xy[1], 0.1])
 
-        def randomize(self, rng):
-            X_WO = Task.randomize(self, rng)
+        def randomize(self, rng, scale=1.0):
+            X_WO = Task.randomize(self, rng, scale)
             self.threads_remaining = 0.15
             return X_WO
     return NearTheStop()

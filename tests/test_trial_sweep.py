@@ -8,7 +8,7 @@ from screwlfd_drake.evaluation.trials import TrialSweep, cells, check
 def _rows(sweep, succeed):
     return [{"method": m, "task": t, "direction": d, "demonstration": demo, "teacher_seed": k,
              "seed": s, "success": succeed(m, t, d, demo, s), "reason": "completed"}
-            for m, t, d, demo, k, s in cells(sweep)]
+            for m, t, d, demo, k, s, _ in cells(sweep)]
 
 
 def test_cells_cover_the_whole_sweep():

@@ -95,8 +95,8 @@ def test_screw_forward_stalls_at_the_tightening_stop(screw_skill, monkeypatch):
     from screwlfd_drake.tasks.screw import ScrewTask
 
     class NearTheStop(ScrewTask):
-        def randomize(self, rng):
-            X_WO = Task.randomize(self, rng)
+        def randomize(self, rng, scale=1.0):
+            X_WO = Task.randomize(self, rng, scale)
             self.threads_remaining = 0.15
             return X_WO
     monkeypatch.setattr(diagram, "make_task", lambda name: NearTheStop())

@@ -100,7 +100,8 @@ def station_alone(e, duration_s):
     task = make_task(e.task)
     with CallbackTimer() as timer:
         builder = DiagramBuilder()
-        station = build_sim_station(task, task.randomize(np.random.default_rng(e.randomization_seed)),
+        station = build_sim_station(task, task.randomize(np.random.default_rng(e.randomization_seed),
+                                                             e.fixture_error_scale),
                                     config=e.station, reverse=e.direction == "reverse",
                                     builder=builder)
     q = builder.AddSystem(ConstantVectorSource(station.q0))

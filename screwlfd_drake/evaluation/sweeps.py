@@ -12,7 +12,8 @@ registered in `SWEEP_KINDS`:
   values on synthetic demonstrations and the choice (field baselines,
   synthetic_seeds, sensitivity); file hyperparameters.md.
 - `trials`: methods x tasks x directions x complete/unfinished x teacher
-  seeds x randomization seeds of simulated trials (evaluation/trials.py);
+  seeds x randomization seeds of simulated trials (evaluation/trials.py),
+  optionally under `conditions:` (evaluation/conditions.py);
   files trials.jsonl (every finished trial, appended as it finishes: a rerun
   resumes), sweep.yaml (the sweep, for --report-only), trials.md (the
   paper's success tables), trials.csv (one row per trial), trials.png.
@@ -32,11 +33,12 @@ from typing import List
 import yaml
 
 from screwlfd_drake.baselines.methods import METHODS
-from screwlfd_drake.config_io import load_yaml_config
+from screwlfd_drake.config_io import load_typed, load_yaml_config
 from screwlfd_drake.demonstrations.atomic_write import atomic_write
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.evaluation import segmentation as ev
 from screwlfd_drake.evaluation import trial_report, trial_rows
+from screwlfd_drake.evaluation.conditions import parse_conditions
 from screwlfd_drake.evaluation import trials as trial_sweep
 from screwlfd_drake.evaluation.trials import TrialSweep
 from screwlfd_drake.evaluation.trials import check as check_trial_sweep
@@ -105,7 +107,10 @@ SWEEP_FILE = "sweep.yaml"
 
 def save_trial_sweep(sweep, out_dir, command):
     """out_dir/sweep.yaml: the sweep (loadable as a sweep file), its command on line 1."""
-    text = f"# {command}\n" + yaml.safe_dump(dataclasses.asdict(sweep), sort_keys=False)
+    tree = dataclasses.asdict(sweep)
+    if not tree["conditions"]:
+        del tree["conditions"]
+    text = f"# {command}\n" + yaml.safe_dump(tree, sort_keys=False)
     atomic_write(Path(out_dir) / SWEEP_FILE, lambda f: f.write(text))
 
 
@@ -202,6 +207,11 @@ def load_sweep(path):
         raise UserError(f"{label}: teacher_seed: now a list, teacher_seeds: "
                         f"[{tree['teacher_seed']}]")
     schema, check, _ = SWEEP_KINDS[kind]
-    sweep = load_yaml_config(schema, path, text=text)
+    if kind == "trials" and "conditions" in tree:
+        conditions = parse_conditions(tree.pop("conditions"), label)
+        sweep = load_typed(schema, tree, schema(), label)
+        sweep.conditions = conditions
+    else:
+        sweep = load_yaml_config(schema, path, text=text)
     check(sweep, label)
     return kind, sweep

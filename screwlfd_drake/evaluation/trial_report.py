@@ -5,6 +5,8 @@ methods, columns the tasks forward and reverse, each cell successes/trials
 over the randomization and teacher seeds. The report is built from whatever
 rows exist (`screwlfd evaluate --report-only DIR` at any point): a cell not
 yet run counts only the trials done, and the heading says how many are.
+A sweep with conditions has the tables once per condition, and
+robustness.md / robustness.png (evaluation/robustness_report.py).
 """
 
 import csv
@@ -12,9 +14,10 @@ import io
 
 from screwlfd_drake.tasks import task_info
 
-CSV_FIELDS = ["method", "task", "direction", "demonstration", "teacher_seed", "seed",
+CSV_FIELDS = ["condition", "method", "task", "direction", "demonstration", "teacher_seed", "seed",
               "unfinished_fraction", "success", "reason", "duration_s", "peak_force_N",
-              "peak_torque_Nm", "theta_reached", "theta_demonstrated", "wall_time_s"]
+              "peak_torque_Nm", "peak_torque_xy_Nm", "peak_tz_Nm", "theta_reached",
+              "theta_demonstrated", "wall_time_s"]
 
 
 def _select(rows, method, task, direction, demonstration):
@@ -57,25 +60,36 @@ def report_files(rows, sweep, command, total=None):
     if total is not None and len(rows) < total:
         md += [f"**Partial: {len(rows)} of {total} trials done**; cells count the trials done.",
                ""]
-    for demonstration in sweep.demonstrations:
-        title = "complete" if demonstration == "complete" else (
-            "unfinished (contact phase kept: " + ", ".join(
-                f"{t} {sweep.unfinished_fraction[t]:.0%}" for t in sweep.tasks) + ")")
-        md += [f"## Learned from {title} demonstrations", "", table(rows, sweep, demonstration), ""]
+    for condition in [c.name for c in sweep.conditions] or [None]:
+        sel = rows if condition is None else [r for r in rows if r.get("condition") == condition]
+        if condition is not None:
+            md += [f"# Condition {condition}", ""]
+        for demonstration in sweep.demonstrations:
+            title = "complete" if demonstration == "complete" else (
+                "unfinished (contact phase kept: " + ", ".join(
+                    f"{t} {sweep.unfinished_fraction[t]:.0%}" for t in sweep.tasks) + ")")
+            md += [f"## Learned from {title} demonstrations", "",
+                   table(sel, sweep, demonstration), ""]
     failures = [r for r in rows if not r["success"]]
     if failures:
         md += ["## Why trials failed", "",
                "| method | task | direction | demo | teacher seed | seed | reason |",
                "|---|---|---|---|---|---|---|"]
         md += [f"| {r['method']} | {r['task']} | {r['direction']} | {r['demonstration']} | "
-               f"{r.get('teacher_seed', '')} | {r['seed']} | {r['reason']} |" for r in failures]
+               f"{r.get('teacher_seed', '')} | {r['seed']}"
+               + (f" [{r['condition']}]" if r.get("condition") else "")
+               + f" | {r['reason']} |" for r in failures]
         md.append("")
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)
-    return {"trials.md": ("\n".join(md), False), "trials.csv": (buffer.getvalue(), False),
-            "trials.png": (_plot(rows, sweep), True)}
+    files = {"trials.md": ("\n".join(md), False), "trials.csv": (buffer.getvalue(), False),
+             "trials.png": (_plot(rows, sweep), True)}
+    if sweep.conditions:
+        from screwlfd_drake.evaluation.robustness_report import robustness_files
+        files.update(robustness_files(rows, sweep, command))
+    return files
 
 
 def _plot(rows, sweep):

@@ -20,12 +20,18 @@ import sys
 from pathlib import Path
 
 FILE_NAME = "trials.jsonl"
-CELL_FIELDS = ("method", "task", "direction", "demonstration", "teacher_seed", "seed")
+# A row of a sweep without conditions has no `condition` (its cell's is None).
+CELL_FIELDS = ("method", "task", "direction", "demonstration", "teacher_seed", "seed",
+               "condition")
 
 
-def trial_key(experiment: dict, demonstration_id: str):
-    text = json.dumps({"experiment": experiment, "demonstration": demonstration_id},
-                      sort_keys=True)
+def trial_key(experiment: dict, demonstration_id: str, condition=None):
+    """The row's resume key; `condition` None adds nothing (the key of before
+    conditions existed)."""
+    tree = {"experiment": experiment, "demonstration": demonstration_id}
+    if condition is not None:
+        tree["condition"] = condition
+    text = json.dumps(tree, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -1,10 +1,11 @@
 """The paper's success-rate tables: many simulated trials, resumable, on any backend.
 
-A `kind: trials` sweep runs every method x task x direction x demonstration
-(complete, unfinished) x teacher seed x randomization seed as one
-experiment (the task's experiments/TASK_DIRECTION.yaml with the cell's
+A `kind: trials` sweep runs every [condition x] method x task x direction x
+demonstration (complete, unfinished) x teacher seed x randomization seed as
+one experiment (the task's experiments/TASK_DIRECTION.yaml with the cell's
 changes) and counts successes, as the paper's Tables I (complete) and II
-(unfinished).
+(unfinished). Conditions (evaluation/conditions.py) override the station
+and scale the fixture error; without them a cell's condition is None.
 
 `run(sweep, out_dir, backend)`:
 1. reads out_dir/trials.jsonl (trial_rows.py) and skips every trial whose
@@ -28,7 +29,9 @@ from pathlib import Path
 from typing import Dict, List, Optional
 
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.evaluation import conditions as conditions_
 from screwlfd_drake.evaluation import trial_rows
+from screwlfd_drake.evaluation.conditions import Condition
 from screwlfd_drake.evaluation.trial_rows import RowWriter, is_error, trial_key
 from screwlfd_drake.paths import EXPERIMENTS_DIR
 from screwlfd_drake.tasks import ALL_TASK_NAMES, TASK_NAMES, demonstrated_task, task_info
@@ -63,6 +66,8 @@ class TrialSweep:
     duration_s: float = 0.0
     # 0: one worker per core.
     workers: int = 0
+    # Read by load_sweep from the YAML's `conditions:` (evaluation/conditions.py).
+    conditions: List[Condition] = field(default_factory=list, metadata={"yaml": False})
 
 
 def check(sweep: TrialSweep, label):
@@ -101,9 +106,10 @@ def check(sweep: TrialSweep, label):
 
 def cells(sweep: TrialSweep):
     """Every trial of the sweep as (method, task, direction, demonstration,
-    teacher seed, randomization seed)."""
-    return [(m, task, d, demo, teacher, seed)
-            for m in sweep.methods for demo in sweep.demonstrations for task in sweep.tasks
+    teacher seed, randomization seed, condition name or None)."""
+    names = [c.name for c in sweep.conditions] or [None]
+    return [(m, task, d, demo, teacher, seed, condition)
+            for condition in names for m in sweep.methods for demo in sweep.demonstrations for task in sweep.tasks
             for d in sweep.directions for teacher in sweep.teacher_seeds
             for seed in range(sweep.first_seed, sweep.first_seed + sweep.trials_per_cell)]
 
@@ -122,9 +128,11 @@ def _task_experiment(task, direction):
 def experiment_for(sweep: TrialSweep, cell):
     """The Experiment of one cell: the task's own experiment YAML (its station
     and controller settings) with the sweep's method, seed and demonstration."""
-    method, task, direction, demonstration, teacher, seed = cell
+    method, task, direction, demonstration, teacher, seed, condition = cell
     fraction = sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
     e = copy.deepcopy(_task_experiment(task, direction))
+    if condition is not None:
+        conditions_.apply(e, next(c for c in sweep.conditions if c.name == condition), seed)
     e.method, e.randomization_seed = method, seed
     e.demonstration = DemonstrationSource(teacher_seed=teacher, unfinished=fraction)
     if sweep.duration_s > 0:
@@ -151,9 +159,11 @@ class Job:
 
 
 def base_row(job: Job):
-    method, task, direction, demonstration, teacher, seed = job.cell
+    task, demonstration, condition = job.cell[1], job.cell[3], job.cell[6]
     fraction = job.sweep.unfinished_fraction[task] if demonstration == "unfinished" else 1.0
     row = dict(zip(trial_rows.CELL_FIELDS, job.cell))
+    if condition is None:
+        del row["condition"]   # rows of a sweep without conditions stay as they were
     row.update(unfinished_fraction=fraction, key=job.key,
                demonstration_id=job.demonstration_id)
     return row
@@ -186,6 +196,8 @@ def run_one(job: Job):
         r = run_trial(e)
         row.update(success=r.success, reason=r.reason, duration_s=round(r.duration_s, 3),
                    peak_force_N=round(r.peak_force_N, 2), peak_torque_Nm=round(r.peak_torque_Nm, 3),
+                   **peak_torques(r.log["wrench_E"]),
+                   ft_tare=[round(float(x), 5) for x in r.log.get("ft_tare", [])],
                    theta_reached=" ".join(f"{x:.4g}" for x in r.theta_reached),
                    theta_demonstrated=" ".join(f"{x:.4g}" for x in r.theta_demonstrated),
                    wall_time_s=round(r.wall_time_s, 1))
@@ -193,6 +205,16 @@ def run_one(job: Job):
         row.update(success=False, reason=f"error: {type(e).__name__}: {e}"[:300])
     row.update(host=socket.gethostname(), finished_at=_now())
     return row
+
+
+def peak_torques(wrench_E):
+    """The peaks of the two torques the safety limits bound: perpendicular
+    to the tool's z axis (torque_limit_Nm) and about it (tz_limit_Nm)."""
+    import numpy as np
+    if len(wrench_E) == 0:
+        return {"peak_torque_xy_Nm": 0.0, "peak_tz_Nm": 0.0}
+    return {"peak_torque_xy_Nm": round(float(np.max(np.linalg.norm(wrench_E[:, :2], axis=1))), 3),
+            "peak_tz_Nm": round(float(np.max(np.abs(wrench_E[:, 2]))), 3)}
 
 
 def record_one(task_seed):
@@ -216,7 +238,8 @@ def plan(sweep: TrialSweep, rows, retry_errors=False):
         if teacher not in ids:
             ids[teacher] = cache.demonstration_id(*teacher)
         e = experiment_for(sweep, cell)
-        jobs.append(Job(sweep, cell, trial_key(experiment_dict(e), ids[teacher]), ids[teacher]))
+        key = trial_key(conditions_.key_dict(experiment_dict(e)), ids[teacher], cell[6])
+        jobs.append(Job(sweep, cell, key, ids[teacher]))
     return jobs, [j for j in jobs if j.key not in done]
 
 
@@ -290,7 +313,8 @@ def _run(sweep, out_dir, backend, retry_errors):
                 bar.update(1)
                 bar.set_postfix_str(f"{successes} succeeded")
                 say(f"  {row['method']} {row['task']} {row['direction']} {row['demonstration']} "
-                    f"teacher {row['teacher_seed']} seed {row['seed']}: "
+                    f"teacher {row['teacher_seed']} seed {row['seed']}"
+                    + (f" [{row['condition']}]" if row.get("condition") else "") + ": "
                     f"{'success' if row['success'] else 'fail'} ({row['reason']})")
         except KeyboardInterrupt:
             bar.close()

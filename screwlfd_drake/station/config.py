@@ -17,7 +17,8 @@ class FtSensorConfig:
     """The wrist F/T sensor's imperfections; defaults are an ideal sensor.
 
     bias is [tx, ty, tz, fx, fy, fz] added to every reading (Nm, N).
-    A cutoff of 0 disables the first-order low-pass.
+    A cutoff of 0 disables the first-order low-pass. The simulated trial
+    tares the sensor first (tare_window_s), as a user of a real one does.
     """
 
     bias: list[float] = field(default_factory=lambda: [0.0] * 6)
@@ -27,6 +28,9 @@ class FtSensorConfig:
     compensate_tool_weight: bool = True
     compensate_grasped_object: bool = True
     seed: int = 0
+    # Before each simulated trial the sensor is tared over this long, held
+    # still at the forward start in free space (station/tare.py); 0: no tare.
+    tare_window_s: float = 0.2
 
 
 @dataclass
@@ -144,6 +148,9 @@ def check_station_config(c: StationConfig, label="station") -> StationConfig:
     for name in ("force_noise_std", "torque_noise_std", "lowpass_cutoff_hz"):
         at_least(f"ft_sensor.{name}", getattr(ft, name))
     at_least("ft_sensor.seed", ft.seed)
+    if ft.tare_window_s != 0 and not 0.02 <= ft.tare_window_s <= 10:
+        bad("ft_sensor.tare_window_s", f"must be 0 (no tare) or in [0.02, 10] s, "
+            f"got {ft.tare_window_s:g}")
     if len(ft.bias) != 6:
         bad("ft_sensor.bias", f"expected 6 numbers [tx, ty, tz, fx, fy, fz], got {len(ft.bias)}")
     hw = c.hardware

@@ -35,13 +35,16 @@ class FtSensor(LeafSystem):
     `set_held_object` sets: the GraspManager calls it on every grasp and
     release (default: held at the first grasp pose, as every task starts).
     Sampled every `period` (one-step lag, as a real sensor), then biased,
-    noised and low-passed per FtSensorConfig. The noise is counter-based, a
-    pure function of (config.seed, tick index), so every context, reset or
-    new, in this process or another, replays the same noise.
+    noised, tared and low-passed per FtSensorConfig: the tare is a
+    parameter, the bias estimate `set_tare` subtracts (the trial runner
+    measures it at the start, station/tare.py). The noise is counter-based, a
+    pure function of (config.seed, noise_stream, tick index), so every
+    context, reset or new, in this process or another, replays the same
+    noise; the tare's still window draws from its own stream.
     """
 
     def __init__(self, plant, ft_weld, frame_E, tool_bodies, object_bodies, config,
-                 period=1e-3, X_EH=RigidTransform()):
+                 period=1e-3, X_EH=RigidTransform(), noise_stream=0):
         super().__init__()
         self._weld_index = int(ft_weld.index())
         context = plant.CreateDefaultContext()
@@ -62,6 +65,7 @@ class FtSensor(LeafSystem):
         self._noise_std = np.repeat([config.torque_noise_std, config.force_noise_std], 3)
         self._noisy = bool(np.any(self._noise_std > 0))
         self._noise_blocks = {}
+        self._noise_stream = int(noise_stream)
         fc = config.lowpass_cutoff_hz
         self._alpha = 1.0 if fc <= 0 else 1.0 - np.exp(-2 * np.pi * fc * period)
         self._reactions = self.DeclareAbstractInputPort(
@@ -69,6 +73,7 @@ class FtSensor(LeafSystem):
         self._X_WE = self.DeclareAbstractInputPort("X_WE", AbstractValue.Make(RigidTransform()))
         # B of the tool and of what it holds, row-major 6x3.
         self._B_param = self.DeclareNumericParameter(_basic_vector(self._load_B(X_EH).ravel()))
+        self._tare_param = self.DeclareNumericParameter(_basic_vector(np.zeros(6)))
         state = self.DeclareDiscreteState(6)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareStateOutputPort("wrench_E", state)
@@ -90,6 +95,14 @@ class FtSensor(LeafSystem):
         context.get_mutable_numeric_parameter(self._B_param).SetFromVector(
             self._load_B(X_EH).ravel())
 
+    def set_tare(self, context, bias):
+        """From now on subtract `bias` ([tx, ty, tz, fx, fy, fz]) from every reading."""
+        context.get_mutable_numeric_parameter(self._tare_param).SetFromVector(
+            np.asarray(bias, float))
+
+    def tare(self, context):
+        return context.get_numeric_parameter(self._tare_param).value().copy()
+
     def raw_wrench_E(self, context):
         """The noiseless, unfiltered reading now: -(A r + B g_E)."""
         r = self._reactions.Eval(context)[self._weld_index].get_coeffs()
@@ -104,8 +117,10 @@ class FtSensor(LeafSystem):
         if samples is None:
             if len(self._noise_blocks) > 4:
                 self._noise_blocks.clear()
-            samples = self._noise_std * np.random.default_rng(
-                [self._config.seed, block]).standard_normal((_NOISE_BLOCK, 6))
+            # (stream 0 keeps the entropy it had before streams existed)
+            entropy = [self._config.seed, block] + ([self._noise_stream] if self._noise_stream else [])
+            samples = self._noise_std * np.random.default_rng(entropy).standard_normal(
+                (_NOISE_BLOCK, 6))
             self._noise_blocks[block] = samples
         return samples[row]
 
@@ -114,6 +129,7 @@ class FtSensor(LeafSystem):
         w += self._bias
         if self._noisy:
             w += self.noise(int(round(context.get_time() / self._period)))
+        w -= context.get_numeric_parameter(self._tare_param).value()
         if self._alpha < 1.0:
             old = context.get_discrete_state_vector().value()
             w = old + self._alpha * (w - old)

@@ -70,12 +70,13 @@ class SimStation:
 
 
 def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
-                      disturbance_port=False, builder=None, X_WE0=None):
+                      disturbance_port=False, builder=None, X_WE0=None, ft_noise_stream=0):
     """Builds the station Diagram for `task` with its fixture at X_WO (true pose).
 
     The arm starts with E at `X_WE0` (default: the task's start pose, above
     the entrance, or at the done state if `reverse`).
 
+    `ft_noise_stream`: the F/T noise stream (the tare's station draws its own).
     The station is added to `builder` if given (returns the SimStation whose
     `diagram` is the station subsystem), else built as a standalone Diagram.
     """
@@ -120,7 +121,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     tool = [plant.get_body(i) for m in (panda.hand,) for i in plant.GetBodyIndices(m)]
     ft = inner.AddSystem(FtSensor(plant, plant.get_joint(panda.ft_weld.index()), panda.frame_E,
                                   tool, held, config.ft_sensor, config.time_step,
-                                  grasp.candidates[0].X_EH))
+                                  grasp.candidates[0].X_EH, ft_noise_stream))
     inner.Connect(plant.get_reaction_forces_output_port(), ft.GetInputPort("reaction_forces"))
     inner.Connect(ee.get_output_port(), ft.GetInputPort("X_WE"))
     grasp.add_listener(lambda root_context, candidate: ft.set_held_object(

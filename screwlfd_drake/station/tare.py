@@ -1,11 +1,14 @@
-"""Taring the wrist sensor on the hardware station before a trial.
+"""Taring the wrist sensor before a trial, on the hardware station and in simulation.
 
 As users of real F/T sensors do: with the arm held still where the trial
 starts (in free space, the hand closed as the skill starts), the station's
 wrench_E_measured is averaged over `tare_window_s`; that mean, the sensor's
 offset plus whatever the tool-weight model missed (the held object's weight
 at this pose, too), is added to `ft_bias`, so the trial reads zero there.
-The window's spread says whether the arm and sensor were still.
+The window's spread says whether the arm and sensor were still. In
+simulation (`measure_simulated_tare`) the same window is simulated on a
+copy of the trial's station, and the mean goes into the trial's FtSensor
+as its tare parameter.
 """
 
 import dataclasses
@@ -22,6 +25,8 @@ from screwlfd_drake.station.config import StationConfig
 # A still tool reads within sensor noise; more spread than this means it moved.
 MAX_STILL_FORCE_STD_N = 0.5
 MAX_STILL_TORQUE_STD_NM = 0.05
+# How long the simulated arm is held before the window starts.
+SIMULATED_SETTLE_S = 0.5
 
 
 @dataclass
@@ -64,11 +69,43 @@ def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) ->
         raise UserError(f"cannot tare the F/T sensor: {fault}; is its driver running, and does "
                         "it stamp each message (utime / timestamp, microseconds)?")
     # The first ticks may still show the subscribers' initial messages.
-    w = logger.FindLog(context).data()[:, 2:].T
+    return _still_mean(logger.FindLog(context).data()[:, 2:].T, window, station.q0,
+                       "hardware.tare_window_s")
+
+
+def measure_simulated_tare(task, X_WO, config: StationConfig) -> Tare:
+    """The tare of a simulated trial: `task`'s station (a fresh task object,
+    randomized as the trial's, fixture at X_WO) held still at the forward
+    start, in free space with the object in the hand, for SIMULATED_SETTLE_S
+    and then over config.ft_sensor.tare_window_s. Its noise is drawn from its own stream,
+    as a real tare's samples are not the trial's."""
+    from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
+    window = config.ft_sensor.tare_window_s
+    b = DiagramBuilder()
+    station = build_sim_station(task, X_WO, config=config, builder=b, ft_noise_stream=1)
+    s = station.diagram
+    b.Connect(b.AddSystem(ConstantVectorSource(station.q0)).get_output_port(),
+              s.GetInputPort("panda.position"))
+    b.Connect(b.AddSystem(ConstantVectorSource([1.0])).get_output_port(),
+              s.GetInputPort("hand.command"))
+    period = config.time_step
+    logger = LogVectorOutput(s.GetOutputPort("wrench_E_measured"), b, publish_period=period)
+    simulator = make_simulator(b.Build(), station)
+    # As a user waits for the arm to come to rest: the start state is not at
+    # rest (the joint servo sags under the held load over ~0.2 s).
+    simulator.AdvanceTo(SIMULATED_SETTLE_S)
+    log = logger.FindLog(simulator.get_mutable_context())
+    log.Clear()
+    simulator.AdvanceTo(SIMULATED_SETTLE_S + window)
+    return _still_mean(log.data().T, window, station.q0, "ft_sensor.tare_window_s")
+
+
+def _still_mean(w, window, q0, field_name):
+    """The Tare of the readings `w` (n x 6); UserError if too few or not still."""
     if len(w) < 10:
         raise UserError(f"cannot tare the F/T sensor: only {len(w)} readings in "
-                        f"{window * 1e3:.0f} ms (hardware.tare_window_s)")
-    tare = Tare(w.mean(axis=0), w.std(axis=0), window, len(w), station.q0)
+                        f"{window * 1e3:.0f} ms ({field_name})")
+    tare = Tare(w.mean(axis=0), w.std(axis=0), window, len(w), q0)
     if tare.std[3:].max() > MAX_STILL_FORCE_STD_N or tare.std[:3].max() > MAX_STILL_TORQUE_STD_NM:
         raise UserError(f"cannot tare the F/T sensor: the reading was not still (spread "
                         f"{tare.std[3:].max():.2f} N, {tare.std[:3].max():.3f} N m over "

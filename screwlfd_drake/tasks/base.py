@@ -74,16 +74,18 @@ class Task:
     def default_object_pose(self) -> RigidTransform:
         return RigidTransform([0.5, 0.0, 0.1])
 
-    def randomize(self, rng) -> RigidTransform:
+    def randomize(self, rng, scale=1.0) -> RigidTransform:
         """The true fixture pose for one trial: nominal times a seeded error.
 
         The error is planar, as for a fixture standing on a table seen by a
         tag: x, y offsets and a yaw, plus a small tilt a tenth of the yaw's.
+        `scale` multiplies every standard deviation (the same draws, scaled:
+        a seed's error direction stays, its size grows).
         """
         e = self.pose_error
-        dx, dy = rng.normal(0.0, e.translation_m, 2)
-        yaw = np.deg2rad(rng.normal(0.0, e.rotation_deg))
-        roll, pitch = np.deg2rad(rng.normal(0.0, 0.1 * e.rotation_deg, 2))
+        dx, dy = scale * rng.normal(0.0, e.translation_m, 2)
+        yaw = np.deg2rad(scale * rng.normal(0.0, e.rotation_deg))
+        roll, pitch = np.deg2rad(scale * rng.normal(0.0, 0.1 * e.rotation_deg, 2))
         X = self.default_object_pose()
         return RigidTransform(RotationMatrix(RollPitchYaw(roll, pitch, yaw)) @ X.rotation(),
                               X.translation() + [dx, dy, 0.0])

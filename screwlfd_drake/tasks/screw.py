@@ -51,10 +51,12 @@ class ScrewTask(Task):
         self.reverse_threads_remaining = float(reverse_threads_remaining)
         self.thread_play = bool(thread_play)
 
-    def randomize(self, rng):
-        """The true block pose, and threads remaining drawn from the evaluation range."""
+    def randomize(self, rng, scale=1.0):
+        """The true block pose (its error times `scale`), and threads remaining
+        drawn from the evaluation range (not scaled: the block's pose is the
+        fixture error; the threads left are the task's variation)."""
         self.threads_remaining = float(rng.uniform(*EVAL_THREADS))
-        return super().randomize(rng)
+        return super().randomize(rng, scale)
 
     def add_to_plant(self, plant, X_WO, props=None):
         self.fixture = add_screw_fixture(plant, X_WO, self.threads_remaining, self.engaged_turns,

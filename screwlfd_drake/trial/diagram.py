@@ -52,6 +52,8 @@ class TrialDiagram:
     ik: object           # the DiffIK integrator of the pose-to-joint stage
     loggers: dict
     experiment: Experiment
+    # The F/T bias the trial's tare removed (trial/run.start_simulated_trial).
+    ft_tare: np.ndarray = None
 
     def initialize(self, simulator):
         """Start state: the station's, and DiffIK's integrator at the arm's q0."""
@@ -71,7 +73,8 @@ def build_diagram(e: Experiment, skill, hardware=False, meshcat=None, lcm=None, 
     else:
         task = make_task(e.task)
         station = make_station(builder, e.station, task=task,
-                               X_WO=task.randomize(np.random.default_rng(e.randomization_seed)),
+                               X_WO=task.randomize(np.random.default_rng(e.randomization_seed),
+                                                  e.fixture_error_scale),
                                reverse=e.direction == "reverse", meshcat=meshcat)
     controller = builder.AddSystem(build_method_controller(skill, e))
     stage, ik = make_pose_to_joint_stage(station.q0, e.simulation.time_step_s)

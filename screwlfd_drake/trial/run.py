@@ -92,10 +92,31 @@ def advance_until_skill_ends(simulator, controller, duration_s, on_step=None, pr
     return time.perf_counter() - start
 
 
+def tare_simulated_sensor(td, root_context):
+    """Tares the trial's FtSensor as a user tares a real one (station/tare.py:
+    a still window at the forward start, in free space); returns the bias
+    removed, [tx, ty, tz, fx, fy, fz] (zeros if ft_sensor.tare_window_s is 0)."""
+    import numpy as np
+
+    from screwlfd_drake.station.tare import measure_simulated_tare
+    from screwlfd_drake.tasks import make_task
+    e, sim = td.experiment, td.station.sim
+    if e.station.ft_sensor.tare_window_s <= 0:
+        return np.zeros(6)
+    task = make_task(e.task)
+    # The same draws as the trial's task (the screw's threads too), on a fresh object.
+    task.randomize(np.random.default_rng(e.randomization_seed), e.fixture_error_scale)
+    bias = measure_simulated_tare(task, sim.X_WO, e.station).bias
+    sim.ft_sensor.set_tare(sim.ft_sensor.GetMyMutableContextFromRoot(root_context), bias)
+    return bias
+
+
 def start_simulated_trial(td):
-    """(simulator, judge, on_step) of a built simulated trial: initialized, with
-    the per-step work (grasp welds, the release judgement) for the loop."""
+    """(simulator, judge, on_step) of a built simulated trial: the sensor tared
+    (td.ft_tare), initialized, with the per-step work (grasp welds, the
+    release judgement) for the loop."""
     simulator = Simulator(td.diagram)
+    td.ft_tare = tare_simulated_sensor(td, simulator.get_mutable_context())
     td.initialize(simulator)
     judge = ReleaseJudge(td)
 
@@ -120,7 +141,9 @@ def run_trial(e: Experiment, skill=None, html=None, progress=False):
                                     progress)
     if html:
         write_html_replay(meshcat, td.station.visualizer, html)
-    return judge_simulated(td, skill, simulator.get_context(), wall, judge.released_clear)
+    result = judge_simulated(td, skill, simulator.get_context(), wall, judge.released_clear)
+    result.log["ft_tare"] = td.ft_tare
+    return result
 
 
 def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=None,

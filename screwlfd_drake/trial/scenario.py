@@ -11,6 +11,7 @@ one line naming the file and the dotted field (config_io).
     method: ours                   # ours | dmp | dmp_admittance | dmp_twist_admittance
     demonstration: {teacher_seed: 0, unfinished: 0.6}   # or {file: demo.npz}
     randomization_seed: 1          # the fixture's pose error (and the screw's threads)
+    fixture_error_scale: 1         # times the task's fixture pose error (std devs)
     simulation: {duration_s: 40}
     controller: {admittance_6d: {B_diag: [80, 80, 80, 3, 3, 3]}}
     station: {ft_sensor: {force_noise_std: 0.1}}
@@ -77,6 +78,9 @@ class Experiment:
     method: str = "ours"
     demonstration: DemonstrationSource = field(default_factory=DemonstrationSource)
     randomization_seed: int = 0
+    # Multiplies the standard deviations of the task's fixture pose error
+    # (tasks/base.py PoseError) drawn with randomization_seed.
+    fixture_error_scale: float = 1.0
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     outputs: Outputs = field(default_factory=Outputs)
     learning: LearningConfig = field(default_factory=LearningConfig)
@@ -122,6 +126,8 @@ def validate(e: Experiment, label="experiment"):
         bad("method", f"unknown method {e.method!r} (known: {', '.join(METHODS)})")
     if not 0.0 < e.demonstration.unfinished <= 1.0:
         bad("demonstration.unfinished", f"must be in (0, 1], got {e.demonstration.unfinished:g}")
+    if not 0.0 <= e.fixture_error_scale <= 100.0:
+        bad("fixture_error_scale", f"must be in [0, 100], got {e.fixture_error_scale:g}")
     if e.demonstration.teacher_seed < 0:
         bad("demonstration.teacher_seed", "must be >= 0")
     if not e.simulation.duration_s > 0:
