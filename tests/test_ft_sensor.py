@@ -125,3 +125,51 @@ def test_bias_noise_and_lowpass():
     assert w[:, 2].mean() == pytest.approx(0.1, abs=0.01)
     assert w[:, 4].std() == pytest.approx(0.3, rel=0.15)
     assert isinstance(station.ft_sensor, FtSensor)
+
+
+def test_the_tare_parameter_is_subtracted_and_the_tare_finds_the_bias():
+    """A configured bias is measured by the simulated tare (within the
+    noise's standard error) and, set as the tare, leaves noise about zero;
+    an ideal sensor's tare is ~0."""
+    from screwlfd_drake.station.tare import measure_simulated_tare
+    bias = np.array([0.05, -0.03, 0.0, 1.5, -0.9, 0.2])
+    noisy = StationConfig(ft_sensor=FtSensorConfig(bias=list(bias), force_noise_std=0.3,
+                                                   torque_noise_std=0.01))
+    tare = measure_simulated_tare(PayloadTask(), RigidTransform([0.5, 0, 0.1]), noisy)
+    assert tare.samples == 200
+    # 4 standard errors of a 200-sample mean
+    np.testing.assert_allclose(tare.bias[3:], bias[3:], atol=4 * 0.3 / np.sqrt(200))
+    np.testing.assert_allclose(tare.bias[:3], bias[:3], atol=4 * 0.01 / np.sqrt(200))
+    ideal = measure_simulated_tare(PayloadTask(), RigidTransform([0.5, 0, 0.1]), StationConfig())
+    assert np.abs(ideal.bias).max() < 1e-5
+
+    builder = DiagramBuilder()
+    station = build_sim_station(PayloadTask(), config=noisy, builder=builder)
+    s = station.diagram
+    builder.Connect(builder.AddSystem(ConstantVectorSource(station.q0)).get_output_port(),
+                    s.GetInputPort("panda.position"))
+    from pydrake.systems.primitives import LogVectorOutput
+    log = LogVectorOutput(s.GetOutputPort("wrench_E_measured"), builder, 1e-3)
+    diagram = builder.Build()
+    from pydrake.systems.analysis import Simulator
+    simulator = Simulator(diagram)
+    ft = station.ft_sensor
+    ft.set_tare(ft.GetMyMutableContextFromRoot(simulator.get_mutable_context()), tare.bias)
+    station.set_initial_state(simulator.get_mutable_context())
+    station.grasp.install(simulator)
+    simulator.Initialize()
+    simulator.AdvanceTo(0.8)
+    w = log.FindLog(simulator.get_context()).data().T[500:]
+    np.testing.assert_allclose(w[:, 3:].mean(axis=0), 0.0, atol=0.1)
+    np.testing.assert_allclose(w[:, :3].mean(axis=0), 0.0, atol=0.004)
+    np.testing.assert_allclose(ft.tare(ft.GetMyContextFromRoot(simulator.get_context())),
+                               tare.bias)
+
+
+def test_the_tare_window_draws_its_own_noise():
+    from screwlfd_drake.station.ft_sensor import FtSensor
+    config = StationConfig(ft_sensor=FtSensorConfig(force_noise_std=1.0))
+    station = build_sim_station(PayloadTask(), config=config)
+    other = build_sim_station(PayloadTask(), config=config, ft_noise_stream=1)
+    assert isinstance(other.ft_sensor, FtSensor)
+    assert not np.allclose(station.ft_sensor.noise(3), other.ft_sensor.noise(3))

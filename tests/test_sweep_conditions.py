@@ -1,0 +1,131 @@
+"""A trials sweep's conditions: parsed, applied, in rows and keys; old keys unchanged."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.evaluation.conditions import key_dict, parse_conditions
+from screwlfd_drake.evaluation.robustness_report import limit_ratios, past_limit_without_hold
+from screwlfd_drake.evaluation.sweeps import load_sweep
+from screwlfd_drake.evaluation.trial_report import report_files
+from screwlfd_drake.evaluation.trials import Job, base_row, cells, experiment_for, plan
+
+ROOT = Path(__file__).resolve().parents[1]
+SWEEP = """kind: trials
+methods: [ours]
+tasks: [peg]
+directions: [forward]
+demonstrations: [unfinished]
+trials_per_cell: 2
+"""
+CONDITIONS = """conditions:
+  - {name: nominal}
+  - name: noisy
+    station: {ft_sensor: {force_noise_std: 0.3, bias: [0.05, 0, 0, 1.5, 0, 0]}}
+  - {name: wide, fixture_error_scale: 2}
+"""
+
+
+def _load(tmp_path, text):
+    path = tmp_path / "sweep.yaml"
+    path.write_text(text)
+    return load_sweep(path)[1]
+
+
+def test_the_keys_of_committed_paper_table_rows_are_unchanged():
+    rows = [json.loads(line) for line in
+            (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()[:3]]
+    _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
+    jobs, _ = plan(sweep, [])
+    keys = {j.key for j in jobs}
+    assert rows and all(r["key"] in keys for r in rows)
+    assert all("condition" not in base_row(j) for j in jobs[:3])
+
+
+def test_conditions_apply_and_enter_rows_and_keys(tmp_path):
+    sweep = _load(tmp_path, SWEEP + CONDITIONS)
+    assert [c[6] for c in cells(sweep)] == ["nominal"] * 2 + ["noisy"] * 2 + ["wide"] * 2
+    nominal, noisy, wide = (experiment_for(sweep, c) for c in cells(sweep)[::2])
+    assert noisy.station.ft_sensor.force_noise_std == 0.3
+    assert noisy.station.ft_sensor.bias == [0.05, 0, 0, 1.5, 0, 0]
+    # the other station fields stay the task experiment's
+    assert noisy.station.point_contact_stiffness == nominal.station.point_contact_stiffness
+    assert (nominal.fixture_error_scale, wide.fixture_error_scale) == (1.0, 2.0)
+    # each trial draws its own noise
+    assert [experiment_for(sweep, c).station.ft_sensor.seed for c in cells(sweep)[2:4]] == [1, 2]
+    jobs, _ = plan(sweep, [])
+    assert len({j.key for j in jobs}) == 6
+    assert base_row(jobs[2])["condition"] == "noisy"
+    # a condition without changes is still its own trial, not the unconditioned one
+    plain, _ = plan(_load(tmp_path, SWEEP), [])
+    assert not {j.key for j in plain} & {j.key for j in jobs}
+
+
+def test_key_dict_drops_added_fields_at_their_old_value_only():
+    d = {"fixture_error_scale": 1.0, "station": {"ft_sensor": {"tare_window_s": 0.2, "seed": 0}}}
+    assert key_dict(d) == {"station": {"ft_sensor": {"seed": 0}}}
+    d["fixture_error_scale"] = 2.0
+    assert key_dict(d)["fixture_error_scale"] == 2.0
+
+
+@pytest.mark.parametrize("tree, message", [
+    ([{"name": "a", "noise": 1}], r"conditions\[0\]\.noise: unknown field"),
+    ([{"name": "a", "station": {"ft_sensor": {"force_noise": 1}}}],
+     r"conditions\[0\]\.station\.ft_sensor\.force_noise"),
+    ([{"name": "a", "station": {"ft_sensor": {"force_noise_std": -1}}}], "force_noise_std"),
+    ([{"station": {}}], r"conditions\[0\]\.name"),
+    ([{"name": "a"}, {"name": "a"}], "listed twice"),
+    ([{"name": "a", "fixture_error_scale": "x"}], "fixture_error_scale"),
+    ([], "non-empty list"),
+])
+def test_bad_conditions_name_the_field(tree, message):
+    with pytest.raises(UserError, match=message):
+        parse_conditions(tree, "s.yaml")
+
+
+def test_an_unknown_condition_field_is_one_line_exit_2(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(SWEEP + "conditions:\n  - {name: a, station: {ft_sensor: {noise: 1}}}\n")
+    p = subprocess.run([sys.executable, "-m", "screwlfd_drake", "evaluate", str(path), "-o",
+                        str(tmp_path / "out")], capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 2
+    assert len(p.stderr.strip().splitlines()) == 1 and "ft_sensor.noise" in p.stderr
+
+
+def test_an_experiment_takes_a_fixture_error_scale(tmp_path):
+    from screwlfd_drake.trial.scenario import load_experiment
+    path = tmp_path / "e.yaml"
+    path.write_text("task: peg\nfixture_error_scale: 2\n")
+    assert load_experiment(path).fixture_error_scale == 2.0
+    path.write_text("task: peg\nfixture_error_scale: -1\n")
+    with pytest.raises(UserError, match="fixture_error_scale"):
+        load_experiment(path)
+
+
+def _row(condition, force, reason, success=True):
+    return {"condition": condition, "method": "ours", "task": "peg", "direction": "forward",
+            "demonstration": "unfinished", "teacher_seed": 0, "seed": 1, "success": success,
+            "reason": reason, "peak_force_N": force, "peak_torque_Nm": 0.1,
+            "peak_torque_xy_Nm": 0.1, "peak_tz_Nm": 0.05,
+            "experiment": {"controller": {"limits": {"force_limit_N": 20.0,
+                                                     "torque_limit_Nm": 2.0,
+                                                     "tz_limit_Nm": 1.0}}}}
+
+
+def test_the_robustness_report_counts_limits_passed_without_the_hold(tmp_path):
+    sweep = _load(tmp_path, SWEEP + CONDITIONS)
+    rows = [_row("nominal", 10.0, "completed"), _row("noisy", 23.0, "completed"),
+            _row("noisy", 30.0, "wrench_limit", False), _row("wide", 21.0, "timeout", False)]
+    assert limit_ratios(rows[0]) == (0.5, 0.05, 0.05)
+    assert [past_limit_without_hold(r) for r in rows] == [False, True, False, False]
+    files = report_files(rows, sweep, "screwlfd evaluate s.yaml -o r")
+    md = files["robustness.md"][0]
+    assert "| nominal | 1/1 | 1/1 |" in md and "| noisy | 1/2 | 1/2 |" in md
+    assert "without the hold: 1 of 4 trials" in md
+    assert "| noisy | ours | peg | forward | unfinished | 1 | completed | 1.15 |" in md
+    assert files["robustness.png"][0][:4] == b"\x89PNG"
+    assert "# Condition wide" in files["trials.md"][0]
