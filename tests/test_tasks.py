@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 
 from screwlfd_drake.errors import UserError
@@ -44,20 +43,25 @@ def test_peg_depth_and_lock_angle_measures():
 
 
 def _latch_output(depth, angle=0.7, rate=0.3):
+    from pydrake.math import RotationMatrix
+    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.multibody.tree import SpatialInertia
+
     housing = RigidTransform([0.5, 0, 0.1])
     # The key's tip `depth` below the entrance, pointing down.
-    from pydrake.math import RotationMatrix
     X_WK = housing @ RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0, 0, TIP_IN_K - depth])
-
-    class Body:
-        def __init__(self, i):
-            self._i = i
-
-        def index(self):
-            return self._i
-    latch = LockLatch(Body(0), Body(1), [0, 0, TIP_IN_K], FULL_DEPTH - 0.001, kp=20.0, spring=0.01)
+    plant = MultibodyPlant(1e-3)
+    inertia = SpatialInertia.SolidCubeWithDensity(1000.0, 0.01)
+    housing_body = plant.AddRigidBody("housing", inertia)
+    key = plant.AddRigidBody("key", inertia)
+    plant.WeldFrames(plant.world_frame(), housing_body.body_frame(), housing)
+    plant.Finalize()
+    plant_context = plant.CreateDefaultContext()
+    plant.SetFreeBodyPose(plant_context, key, X_WK)
+    latch = LockLatch(plant, housing_body, key, [0, 0, TIP_IN_K], FULL_DEPTH - 0.001, kp=20.0,
+                      spring=0.01)
     context = latch.CreateDefaultContext()
-    latch.GetInputPort("body_poses").FixValue(context, AbstractValue.Make([housing, X_WK]))
+    latch.GetInputPort("plant_state").FixValue(context, plant.GetPositionsAndVelocities(plant_context))
     latch.GetInputPort("plug_state").FixValue(context, [angle, rate])
     return latch.get_output_port().Eval(context)
 

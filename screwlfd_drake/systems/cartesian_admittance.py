@@ -12,6 +12,7 @@ from screwlfd_drake.systems.modes import AdmittanceMode
 
 _FROZEN, _RESET = float(AdmittanceMode.FROZEN), float(AdmittanceMode.RESET)
 _FORCE_FIRST = np.array([3, 4, 5, 0, 1, 2])  # [tau, F] -> the paper's [F, tau]
+_ZERO6 = np.zeros(6)
 
 
 class CartesianAdmittance(LeafSystem):
@@ -76,20 +77,20 @@ class CartesianAdmittance(LeafSystem):
         if mode == _FROZEN:
             return
         if mode == _RESET:
-            state.get_mutable_vector(self._correction).SetZero()
-            state.get_mutable_vector(self._velocity).SetZero()
+            state.set_value(self._correction, _ZERO6)
+            state.set_value(self._velocity, _ZERO6)
             return
         force_first = self._wrench.Eval(context)[_FORCE_FIRST]
-        x = context.get_discrete_state(self._correction).get_value()
-        v = context.get_discrete_state(self._velocity).get_value()
+        values = context.get_discrete_state()
+        x, v = values.get_value(self._correction), values.get_value(self._velocity)
         v = self._a * v + self._b * x + self._c * force_first
         x = x + self._dt * v
         clamped = np.abs(x) > self._limit
         if clamped.any():
             x = np.clip(x, -self._limit, self._limit)
             v = np.where(clamped, 0.0, v)
-        state.get_mutable_vector(self._correction).SetFromVector(x)
-        state.get_mutable_vector(self._velocity).SetFromVector(v)
+        state.set_value(self._correction, x)
+        state.set_value(self._velocity, v)
 
     def _calc_command(self, context, output):
         X_WD = self._desired.Eval(context)

@@ -27,7 +27,7 @@ class _Clock(NamedTuple):
         return cls(bool(running), elapsed, approach)
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+        state.set_value(index, np.array(self, float))
 
     @staticmethod
     def read_approach(context, index):
@@ -116,7 +116,7 @@ class DmpSource(LeafSystem):
             if elapsed > self._duration:
                 approach = min(approach + self._approach_step, self._approach_max)
             clock = _Clock(True, elapsed, approach)
-        state.get_mutable_vector(self._dmp_state).SetFromVector(x)
+        state.set_value(self._dmp_state, x)
         clock.write(state, self._clock)
         ended = clock.elapsed >= self._duration - 1e-9 and clock.approach >= self._approach_max
         state.get_mutable_vector(self._done).SetAtIndex(0, _ON if ended else _OFF)

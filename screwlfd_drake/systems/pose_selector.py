@@ -54,7 +54,7 @@ class PoseSelector(LeafSystem):
     def _update(self, context, state):
         port = self._selected_port(context)
         if port is not None:
-            state.get_mutable_vector(self._held).SetFromVector(pose_to_vector(port.Eval(context)))
+            state.set_value(self._held, pose_to_vector(port.Eval(context)))
 
     def _calc(self, context, output):
         port = self._selected_port(context)

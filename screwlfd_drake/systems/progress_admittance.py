@@ -32,7 +32,7 @@ class _Internal(NamedTuple):
         return cls(v, int(stall_ticks), int(epoch), int(primitive))
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+        state.set_value(index, np.array(self, float))
 
 
 class ProgressAdmittance(LeafSystem):

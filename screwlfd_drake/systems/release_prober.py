@@ -35,7 +35,7 @@ class _Schedule(NamedTuple):
         return cls(int(epoch), int(ticks))
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+        state.set_value(index, np.array(self, float))
 
 
 class _Basis(NamedTuple):
@@ -50,7 +50,7 @@ class _Basis(NamedTuple):
         return cls(v[:3], v[3:])
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(np.concatenate([self.u, self.w]))
+        state.set_value(index, np.concatenate([self.u, self.w]))
 
 
 class ReleaseProber(LeafSystem):
@@ -154,7 +154,7 @@ class ReleaseProber(LeafSystem):
                 state.get_mutable_vector(self._released).SetAtIndex(0, _ON)
             return
         phi = 2.0 * math.pi * self._turns * (j + 1) / self._window_ticks
-        state.get_mutable_vector(self._offset).SetFromVector(
+        state.set_value(self._offset,
             self._radius * ((math.cos(phi) - 1.0) * basis.u + math.sin(phi) * basis.w))
 
     def _calc_pose(self, context, output):

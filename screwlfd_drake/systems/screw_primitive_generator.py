@@ -159,7 +159,7 @@ class ScrewPrimitiveGenerator(LeafSystem):
         index = min(max(int(self._index.Eval(context)[0]), 0), len(self._axes) - 1)
         follows = latch.epoch >= 0 and index != latch.index
         X0 = (self._measured if follows else self._start).Eval(context)
-        state.get_mutable_vector(self._latch).SetFromVector(
+        state.set_value(self._latch,
             _Latch.vector(int(epoch), index, X0, self._realignment_rotation(context)))
 
     def _realignment_rotation(self, context):
@@ -205,7 +205,8 @@ class ScrewPrimitiveGenerator(LeafSystem):
         output.SetFromVector(np.concatenate([s_E, q_E]))
 
     def _calc_rotation(self, context, output):
-        _, axis = self._latched(context)
+        # The latched index alone (field 1): the rest of the latch is not needed.
+        axis = self._axes[int(context.get_discrete_state(self._latch).GetAtIndex(1))]
         output.SetAtIndex(0, self._theta.Eval(context)[0] if axis.screw else 0.0)
 
     def _calc_theta_measured(self, context, output):

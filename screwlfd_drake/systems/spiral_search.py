@@ -59,7 +59,7 @@ class _Progress(NamedTuple):
         return cls(bool(running), int(ticks), int(placed), int(stable), bool(armed))
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(np.array(self, float))
+        state.set_value(index, np.array(self, float))
 
 
 class _Frame(NamedTuple):
@@ -88,7 +88,7 @@ class _Frame(NamedTuple):
         return np.concatenate([self.R_W0.ravel(), self.p_W0, self.turn_W, self.R_WS.ravel()])
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(self.vector())
+        state.set_value(index, self.vector())
 
 
 class _Axis(NamedTuple):
@@ -103,7 +103,7 @@ class _Axis(NamedTuple):
         return cls(v[:3], v[3])
 
     def write(self, state, index):
-        state.get_mutable_vector(index).SetFromVector(np.append(self.z_S, self.depth0))
+        state.set_value(index, np.append(self.z_S, self.depth0))
 
 
 class SpiralSearch(LeafSystem):
@@ -211,7 +211,7 @@ class SpiralSearch(LeafSystem):
         placed, stable = progress.placed, progress.stable
         if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
             x, y, placed, stable = self._sample(context, state, low, placed, stable, x, y)
-        state.get_mutable_vector(self._offset).SetFromVector([x, y, depth])
+        state.set_value(self._offset, [x, y, depth])
         _Progress(True, ticks, placed, stable, armed).write(state, self._progress)
 
     def _begin(self, context, state):
@@ -260,7 +260,7 @@ class SpiralSearch(LeafSystem):
         if stable >= c.termination_stable_samples:
             state.get_mutable_vector(self._status).SetAtIndex(0, float(SpiralStatus.FOUND))
             state.get_mutable_vector(self._done).SetAtIndex(0, _ON)
-            state.get_mutable_vector(self._found).SetFromVector(pose_to_vector(self._measured.Eval(context)))
+            state.set_value(self._found, pose_to_vector(self._measured.Eval(context)))
         elif stable == 0:
             t_k = placed / c.rate_hz
             radius = c.radial_rate_m_s * t_k

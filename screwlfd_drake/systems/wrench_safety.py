@@ -57,7 +57,7 @@ class WrenchSafety(LeafSystem):
         new_counts = [c + 1 if v > lim else 0 for c, v, lim in zip(counts, values, self._limits)]
         if not any(new_counts) and not counts.any():
             return  # the usual tick: nothing above a limit, nothing to write
-        state.get_mutable_vector(self._counts).SetFromVector(new_counts)
+        state.set_value(self._counts, new_counts)
         for reason, count in zip(_REASONS, new_counts):
             if count >= self._ticks:
                 state.get_mutable_vector(self._abort).SetAtIndex(0, _ON)

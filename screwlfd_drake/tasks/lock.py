@@ -140,10 +140,10 @@ class LockTask(Task):
         return [RigidTransform()]
 
     def add_systems(self, builder, plant):
-        latch = builder.AddSystem(LockLatch(plant.GetBodyByName("lock_housing"),
+        latch = builder.AddSystem(LockLatch(plant, plant.GetBodyByName("lock_housing"),
                                             plant.GetBodyByName("key"), [0, 0, self.tip_in_k],
                                             self.full_depth - 0.001, PLUG_KP, RETURN_SPRING))
-        builder.Connect(plant.get_body_poses_output_port(), latch.GetInputPort("body_poses"))
+        builder.Connect(plant.get_state_output_port(), latch.GetInputPort("plant_state"))
         builder.Connect(plant.get_state_output_port(self._lock), latch.GetInputPort("plug_state"))
         builder.Connect(latch.get_output_port(), plant.get_desired_state_input_port(self._lock))
         self.latch = latch
