@@ -144,6 +144,34 @@ class SupervisorConfig:
 
 
 @dataclass
+class AdaptationConfig:
+    """Ours, off by default: online re-estimation of the running primitive's screw.
+
+    systems/online_screw_adaptation.py fits the screw (axis, point, pitch) or
+    translation direction to the measured motion of the primitive's
+    advancing intervals (its grasps, chained across regrasps) over the last
+    `window_s` of advancing time, at `rate_hz`, and blends it into the
+    primitive generator once the window holds at least `min_rotation_rad`
+    (screw) or `min_translation_m` (translation) of motion and the fit's RMS
+    residuals are below the `max_rms_*` bounds; the blended screw moves
+    toward the estimate by at most the `*_rate` bounds per second.
+    """
+
+    enabled: bool = False
+    rate_hz: float = 25.0
+    window_s: float = 20.0
+    # Samples of the window the fit uses (equal steps of progress, as offline).
+    fit_points: int = 60
+    min_rotation_rad: float = 1.0
+    min_translation_m: float = 0.004
+    max_rms_rotation_rad: float = 0.01
+    max_rms_translation_m: float = 0.0003
+    axis_rate_rad_s: float = math.radians(2.0)
+    point_rate_m_s: float = 0.0005
+    pitch_rate_m_per_rad_s: float = 2e-5
+
+
+@dataclass
 class ControllerConfig:
     timestep_s: float = 0.001
     contact: ContactDetectionConfig = field(default_factory=ContactDetectionConfig)
@@ -159,6 +187,7 @@ class ControllerConfig:
     regrasp: RegraspConfig = field(default_factory=RegraspConfig)
     approach: GuardedApproachConfig = field(default_factory=GuardedApproachConfig)
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
+    adaptation: AdaptationConfig = field(default_factory=AdaptationConfig)
 
 
 def controller_config_for_task(task):

@@ -7,6 +7,7 @@
       ▲ theta        │ axis_E                              │
   ProgressAdmittance ◄┘                              SkillSupervisor ─► hand.command, mode
   ContactDetector, WrenchSafety, and the flags above ──────►┘
+  OnlineScrewAdaptation (config.adaptation.enabled only) ─► screw_W of the generator
 
 The selected pose is also every source's start pose: DMP, spiral and
 primitive each begin where the command was when the supervisor switched.
@@ -39,6 +40,7 @@ from screwlfd_drake.systems.cartesian_admittance import CartesianAdmittance
 from screwlfd_drake.systems.contact_detector import ContactDetector
 from screwlfd_drake.systems.dmp_source import DmpSource
 from screwlfd_drake.systems.modes import PoseSource
+from screwlfd_drake.systems.online_screw_adaptation import OnlineScrewAdaptation
 from screwlfd_drake.systems.pose_selector import PoseSelector
 from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
 from screwlfd_drake.systems.release_prober import ReleaseProber
@@ -146,7 +148,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         direction, len(primitives), needs_alignment and forward, config.regrasp, config.supervisor, dt,
         free_space=dmp is not None, early_stall_theta=early_stall))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
-    generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt))
+    adapt = config.adaptation.enabled
+    generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
     progress = add("progress_admittance", ProgressAdmittance(
         primitives, config.load_translation, config.load_screw, config.progress, dt))
     selector = add("pose_selector", PoseSelector(_SELECTOR_NAMES, dt))
@@ -181,6 +184,13 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     wire(safety, "abort", supervisor, "abort")
     wire(progress, "done", supervisor, "progress_done")
     wire(generator, "rotation", supervisor, "rotation")
+    if adapt:
+        adaptation = add("screw_adaptation", OnlineScrewAdaptation(primitives, config.adaptation))
+        measured_inputs.append((adaptation, "X_WE_measured"))
+        for name in ("mode", "primitive_index", "primitive_epoch"):
+            wire(supervisor, name, adaptation, name)
+        wire(generator, "axis_E", adaptation, "axis_E")
+        wire(adaptation, "screw_W", generator, "screw_W")
 
     if forward:
         contact = add("contact_detector", ContactDetector(config.contact, dt))

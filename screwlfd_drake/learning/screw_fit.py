@@ -241,8 +241,12 @@ def _screw_of_twist(V):
     return np.concatenate([s, np.cross(s, V[3:]) / scale, [s @ V[3:] / scale, scale]])
 
 
-def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30):
-    """Reduced fit by Gauss-Newton on V = scale * xi; returns (x (s, q, h, scale), FitReport)."""
+def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30, V0=None):
+    """Reduced fit by Gauss-Newton on V = scale * xi; returns (x (s, q, h, scale), FitReport).
+
+    V0: the starting twist (a warm start, e.g. the previous estimate); None:
+    the mean twist of the samples.
+    """
     t0 = time.perf_counter()
     th = np.asarray(theta_star, float)
     M = len(th)
@@ -256,7 +260,10 @@ def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30):
         r = twist_residuals(V + probe, th, quat_rel, p_rel)
         return loss.value_and_dvalue_dr(r[0])[0], wts * r[0], wts * (r[1:] - r[0]) / 1e-7, r[0]
 
-    V = geometry.relative_twists(R_rel, p_rel).sum(axis=0) / (th[-1] - th[0])
+    if V0 is None:
+        V = geometry.relative_twists(R_rel, p_rel).sum(axis=0) / (th[-1] - th[0])
+    else:
+        V = np.asarray(V0, float)
     cost, u, WJ, r = evaluate(V)
     damping, converged = 0.0, False
     for _ in range(max_iterations):

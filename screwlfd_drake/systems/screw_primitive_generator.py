@@ -27,6 +27,14 @@ class _Axis:
         R = axis_angle_matrix(self.s, theta)
         return R, self.q - R @ self.q + (self.h * theta) * self.s
 
+    def adapted(self, s, q, h):
+        """This primitive with axis s, point q and pitch h (same kind)."""
+        axis = _Axis.__new__(_Axis)
+        axis.screw = self.screw
+        axis.s = s / np.linalg.norm(s)
+        axis.q, axis.h = (q, h) if self.screw else (np.zeros(3), 0.0)
+        return axis
+
 
 class _Latch(NamedTuple):
     """The latched primitive and its start; one discrete-state vector in this field order.
@@ -94,6 +102,10 @@ class ScrewPrimitiveGenerator(LeafSystem):
     - primitive_epoch: a counter; each change starts primitive_index anew.
     - rewind_angle: phi >= 0, turns the tool back about the screw axis by
       phi without moving along it (the open-gripper rotation of a regrasp).
+    - screw_W (only with adaptive=True): 8-vector [s_W, q_W, h, index] from
+      OnlineScrewAdaptation; while index is the latched primitive's, it
+      replaces that primitive's axis, point and pitch, taken into the twist's
+      frame P (s = R_WP^T s_W, q = R_WP^T (q_W - p_WP)).
     - realignment_E: optional 3-vector r, a rotation vector in the tool
       frame by which the tool was turned before the primitives (SpiralSearch's
       re-alignment); read at each latch. Unconnected or zero: none.
@@ -123,7 +135,7 @@ class ScrewPrimitiveGenerator(LeafSystem):
     start input may close a loop through the pose selector.
     """
 
-    def __init__(self, primitives, period_s=1e-3):
+    def __init__(self, primitives, period_s=1e-3, adaptive=False):
         super().__init__()
         if not primitives:
             raise ValueError("ScrewPrimitiveGenerator needs at least one primitive")
@@ -136,19 +148,24 @@ class ScrewPrimitiveGenerator(LeafSystem):
         self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
         self._rewind = self.DeclareVectorInputPort("rewind_angle", 1)
         self._realignment = self.DeclareVectorInputPort("realignment_E", 3)
+        self._screw_W = self.DeclareVectorInputPort("screw_W", 8) if adaptive else None
         self._latch = self.DeclareDiscreteState(_Latch.vector(-1, 0, RigidTransform()))
         latch_ticket = self.discrete_state_ticket(self._latch)
+        if adaptive:  # every output reads the latched axis, so each depends on screw_W
+            latch_ticket = {latch_ticket, self.input_port_ticket(self._screw_W.get_index())}
+        else:
+            latch_ticket = {latch_ticket}
         theta_ticket = self.input_port_ticket(self._theta.get_index())
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_desired,
-            {latch_ticket, theta_ticket, self.input_port_ticket(self._rewind.get_index())})
+            latch_ticket | {theta_ticket, self.input_port_ticket(self._rewind.get_index())})
         self.DeclareVectorOutputPort(
             "axis_E", 6, self._calc_axis,
-            {latch_ticket, self.input_port_ticket(self._measured.get_index())})
-        self.DeclareVectorOutputPort("rotation", 1, self._calc_rotation, {latch_ticket, theta_ticket})
+            latch_ticket | {self.input_port_ticket(self._measured.get_index())})
+        self.DeclareVectorOutputPort("rotation", 1, self._calc_rotation, latch_ticket | {theta_ticket})
         self.DeclareVectorOutputPort(
             "theta_measured", 1, self._calc_theta_measured,
-            {latch_ticket, self.input_port_ticket(self._measured.get_index())})
+            latch_ticket | {self.input_port_ticket(self._measured.get_index())})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
@@ -172,7 +189,12 @@ class ScrewPrimitiveGenerator(LeafSystem):
     def _latched(self, context):
         """(latch, axis) of the latched primitive."""
         latch = _Latch.read(context, self._latch)
-        return latch, self._axes[latch.index]
+        axis = self._axes[latch.index]
+        if self._screw_W is not None:
+            v = self._screw_W.Eval(context)
+            if v[7] == latch.index and latch.epoch >= 0:
+                axis = axis.adapted(latch.R0.T @ v[0:3], latch.R0.T @ (v[3:6] - latch.p0), v[6])
+        return latch, axis
 
     def _calc_desired(self, context, output):
         latch, axis = self._latched(context)
