@@ -60,6 +60,22 @@ class DmpConfig:
 
 
 @dataclass
+class InjectionConfig:
+    """Ours, for the adaptation experiments only (issue 13); zero injects nothing.
+
+    Errors laid on the fitted primitives after the fit (learning/injection.py):
+    pitch_error_fraction multiplies every screw primitive's pitch by
+    1 + pitch_error_fraction (a stitching pitch error: the chained grasps
+    advance too far or too little per turn); tilt_deg turns every
+    primitive's direction s by tilt_deg about the axis perpendicular to s
+    nearest the start frame's x axis (a screw's axis about its point q).
+    """
+
+    pitch_error_fraction: float = 0.0
+    tilt_deg: float = 0.0
+
+
+@dataclass
 class LearningConfig:
     contact_force_threshold_n: float = 2.5   # contact_detection.force_threshold_N
     sample_rate_hz: float = 1000.0           # control.timestep_s: demos are resampled to it
@@ -69,6 +85,7 @@ class LearningConfig:
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     screw_fit: ScrewFitConfig = field(default_factory=ScrewFitConfig)
     dmp: DmpConfig = field(default_factory=DmpConfig)
+    injection: InjectionConfig = field(default_factory=InjectionConfig)
 
     def to_dict(self):
         return asdict(self)

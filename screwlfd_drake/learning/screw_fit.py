@@ -41,7 +41,7 @@ from screwlfd_drake.learning.config import ScrewFitConfig
 
 # Length that converts translation to the same footing as rotation when
 # measuring progress (1 rad ~ 0.1 m); it only matters for noise.
-_PROGRESS_LENGTH_M = 0.1
+PROGRESS_LENGTH_M = 0.1
 
 
 @dataclass
@@ -120,7 +120,7 @@ def relative_poses(R, p, ref=0):
 def progress(R, p):
     """Normalized SE(3) progress 0..1 per pose (cumulative |w| + |v|/L)."""
     xi = geometry.relative_twists(R, p)
-    step = np.linalg.norm(xi[:, :3], axis=1) + np.linalg.norm(xi[:, 3:], axis=1) / _PROGRESS_LENGTH_M
+    step = np.linalg.norm(xi[:, :3], axis=1) + np.linalg.norm(xi[:, 3:], axis=1) / PROGRESS_LENGTH_M
     a = np.concatenate([[0.0], np.cumsum(step)])
     return a / a[-1] if a[-1] > 0 else np.linspace(0.0, 1.0, len(a))
 

@@ -20,8 +20,7 @@ import numpy as np
 
 from screwlfd_drake import geometry
 from screwlfd_drake.learning.screw_fit import (
-    accumulated_rotation, fit_reduced, fit_translation, progress, relative_poses,
-    uniform_progress_indices)
+    PROGRESS_LENGTH_M, fit_reduced, fit_translation, uniform_progress_indices)
 
 
 class WindowFit(NamedTuple):
@@ -36,28 +35,38 @@ class WindowFit(NamedTuple):
     rms_translation: float
 
 
-def fit_window_screw(R, p, cfg, fit_points, warm=None):
+def window_rotation(R, p):
+    """|sum of the per-step rotation vectors| (rad) of a window, and its step twists."""
+    xi = geometry.relative_twists(R, p)
+    return float(np.linalg.norm(xi[:, :3].sum(axis=0))), xi
+
+
+def fit_window_screw(R, p, cfg, fit_points, warm=None, steps=None):
     """WindowFit of a screw to poses (R (N, 3, 3), p (N, 3)) in F; q the axis
     point nearest the last position.
 
-    warm: (s, q, h) in F to start from (None: the mean twist, as offline).
+    warm: (s, q, h) in F to start from (None: the mean twist, as offline);
+    steps: `window_rotation`'s result when the caller has it.
     """
-    rotation = accumulated_rotation(R, p)
-    prog = progress(R, p)
+    rotation, xi = steps if steps is not None else window_rotation(R, p)
+    # screw_fit.progress from the same step twists (cumulative |w| + |v| / L).
+    step = np.linalg.norm(xi[:, :3], axis=1) + np.linalg.norm(xi[:, 3:], axis=1) / PROGRESS_LENGTH_M
+    prog = np.concatenate([[0.0], np.cumsum(step)])
+    prog = prog / prog[-1] if prog[-1] > 0 else np.linspace(0.0, 1.0, len(prog))
     ref = min(int(np.searchsorted(prog, 0.5)), len(p) - 1)
-    R_rel, p_rel = relative_poses(R, p, ref)
     idx = uniform_progress_indices(prog, fit_points)
+    Rt = R[ref].T
+    R_rel, p_rel = Rt @ R[idx], (Rt @ (p[idx] - p[ref]).T).T
     th = prog[idx] - prog[ref]
     V0 = None
     if warm is not None:
         # The warm screw in the reference pose's frame, scaled to the window's
         # rotation per unit progress (the cold start's scale).
-        Rt = R[ref].T
         s = Rt @ np.asarray(warm[0], float)
         q = Rt @ (np.asarray(warm[1], float) - p[ref])
         scale = rotation / max(th[-1] - th[0], 1e-12)
         V0 = scale * np.concatenate([s, -np.cross(s, q) + float(warm[2]) * s])
-    x, report = fit_reduced(R_rel[idx], p_rel[idx], th, cfg, V0=V0)
+    x, report = fit_reduced(R_rel, p_rel, th, cfg, V0=V0)
     s, q, h = x[0:3] / np.linalg.norm(x[0:3]), x[3:6], float(x[6])
     s_F, q_F = R[ref] @ s, p[ref] + R[ref] @ q
     q_F = q_F + ((p[-1] - q_F) @ s_F) * s_F

@@ -13,6 +13,7 @@ The YAML is meant to be read by a person: named fields, vectors as short
 lists, floats written at repr precision so that load(save(skill)) is exact.
 """
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from typing import Optional
@@ -25,9 +26,10 @@ from screwlfd_drake.demonstrations.atomic_write import atomic_write
 from screwlfd_drake.demonstrations.demonstration import Demonstration
 from screwlfd_drake.demonstrations.editing import contact_phase, resample, stitch_regrasps
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.learning.config import LearningConfig
+from screwlfd_drake.learning.config import InjectionConfig, LearningConfig
 from screwlfd_drake.demonstrations.contact import alignment_check
 from screwlfd_drake.learning.dmp import CartesianDmp
+from screwlfd_drake.learning.injection import inject
 from screwlfd_drake.learning.screw_fit import Primitive, accumulated_rotation, fit_segment
 from screwlfd_drake.learning.segmentation import contact_grasp_intervals, segment
 from screwlfd_drake.learning.smoothing import smooth_pieces
@@ -274,6 +276,7 @@ def learn(demo, config=None, return_trace=False, source=None):
                              "rms_rotation_rad": report.rms_rotation,
                              "rms_translation_m": report.rms_translation}})
     lap("screw_fit")
+    prims = inject(prims, cfg.injection)  # experiments only: nothing at the defaults
     segments = [tuple(s["samples"]) for s in seg_info]
     provenance = {
         "demonstration": source if source is not None else "",
@@ -285,6 +288,8 @@ def learn(demo, config=None, return_trace=False, source=None):
         "screwlfd_version": __version__,
         "learning_time_s": {k: round(v, 6) for k, v in timings.items()},
     }
+    if cfg.injection != InjectionConfig():
+        provenance["injected"] = dataclasses.asdict(cfg.injection)
     skill = Skill(forward_dmp=fwd, reverse_dmp=rev, contact_p=ps[onset].copy(),
                   contact_quat=quat_s[onset].copy(), needs_alignment=align.needs_alignment,
                   alignment_cosine=align.cosine, approach_axis_E=align.approach_axis_E,

@@ -7,8 +7,8 @@ from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import AdaptationConfig
 from screwlfd_drake.learning.config import ScrewFitConfig
-from screwlfd_drake.learning.screw_fit import accumulated_rotation
-from screwlfd_drake.learning.screw_refit import blend_step, fit_window_screw, fit_window_translation
+from screwlfd_drake.learning.screw_refit import (
+    blend_step, fit_window_screw, fit_window_translation, window_rotation)
 from screwlfd_drake.systems._pose import pose_to_vector, vector_to_matrices
 from screwlfd_drake.systems.modes import SkillMode
 
@@ -174,10 +174,11 @@ class OnlineScrewAdaptation(LeafSystem):
         c = self._config
         R, p = self._window(book, buffer)
         if self._screw[index]:
-            if accumulated_rotation(R, p) < 0.25 * c.min_rotation_rad:
+            steps = window_rotation(R, p)
+            if steps[0] < 0.25 * c.min_rotation_rad:
                 return 0.0  # too little to fit; the estimate stays as it was
             warm = None if np.isnan(est[7]) else (est[7:10], est[10:13], est[13])
-            fit = fit_window_screw(R, p, self._fit_config, c.fit_points, warm)
+            fit = fit_window_screw(R, p, self._fit_config, c.fit_points, warm, steps)
             min_motion = c.min_rotation_rad
             residual = max(fit.rms_rotation / c.max_rms_rotation_rad,
                            fit.rms_translation / c.max_rms_translation_m)

@@ -131,6 +131,17 @@ def validate(e: Experiment, label="experiment"):
     if not e.simulation.log_period_s >= e.simulation.time_step_s:
         bad("simulation.log_period_s", "must be at least the time step")
     check_station_config(e.station, label)
+    adaptation = e.controller.adaptation
+    for name in ("rate_hz", "window_s", "min_rotation_rad", "min_translation_m",
+                 "max_rms_rotation_rad", "max_rms_translation_m"):
+        if not getattr(adaptation, name) > 0:
+            bad(f"controller.adaptation.{name}", "must be positive")
+    if not 1 <= adaptation.rate_hz <= 1000:
+        bad("controller.adaptation.rate_hz", f"must be in [1, 1000], got {adaptation.rate_hz:g}")
+    if adaptation.fit_points < 5:
+        bad("controller.adaptation.fit_points", "must be at least 5")
+    if not e.learning.injection.pitch_error_fraction > -1:
+        bad("learning.injection.pitch_error_fraction", "must be above -1")
     if e.demonstration.file:
         path = resolve(e, e.demonstration.file)
         if not path.is_file():
