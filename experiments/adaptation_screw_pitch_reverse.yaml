@@ -1,0 +1,23 @@
+# One trial of the adaptation experiments (issue 13): the screw skill learned
+# from the unfinished (60%) demonstration with its fitted pitch made 10% too
+# large (learning.injection, learning/injection.py), run in reverse with the
+# online screw adaptation on (controller.adaptation). The sweeps are in
+# experiments/pending_conditions/ until the trials sweep's conditions carry
+# learning: and controller: overlays.
+# Run with: screwlfd run experiments/adaptation_screw_pitch_reverse.yaml
+# (the estimate as it runs: PYTHONPATH=. python scripts/adaptation_trace.py THIS_FILE)
+task: screw
+direction: reverse
+method: ours
+demonstration:
+  teacher_seed: 0
+  unfinished: 0.6
+randomization_seed: 1
+simulation:
+  duration_s: 200
+learning:
+  injection:
+    pitch_error_fraction: 0.10
+controller:
+  adaptation:
+    enabled: true
