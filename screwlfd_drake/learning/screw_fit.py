@@ -41,7 +41,7 @@ from screwlfd_drake.learning.config import ScrewFitConfig
 
 # Length that converts translation to the same footing as rotation when
 # measuring progress (1 rad ~ 0.1 m); it only matters for noise.
-_PROGRESS_LENGTH_M = 0.1
+PROGRESS_LENGTH_M = 0.1
 
 
 @dataclass
@@ -120,7 +120,7 @@ def relative_poses(R, p, ref=0):
 def progress(R, p):
     """Normalized SE(3) progress 0..1 per pose (cumulative |w| + |v|/L)."""
     xi = geometry.relative_twists(R, p)
-    step = np.linalg.norm(xi[:, :3], axis=1) + np.linalg.norm(xi[:, 3:], axis=1) / _PROGRESS_LENGTH_M
+    step = np.linalg.norm(xi[:, :3], axis=1) + np.linalg.norm(xi[:, 3:], axis=1) / PROGRESS_LENGTH_M
     a = np.concatenate([[0.0], np.cumsum(step)])
     return a / a[-1] if a[-1] > 0 else np.linspace(0.0, 1.0, len(a))
 
@@ -241,8 +241,12 @@ def _screw_of_twist(V):
     return np.concatenate([s, np.cross(s, V[3:]) / scale, [s @ V[3:] / scale, scale]])
 
 
-def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30):
-    """Reduced fit by Gauss-Newton on V = scale * xi; returns (x (s, q, h, scale), FitReport)."""
+def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30, V0=None):
+    """Reduced fit by Gauss-Newton on V = scale * xi; returns (x (s, q, h, scale), FitReport).
+
+    V0: the starting twist (a warm start, e.g. the previous estimate); None:
+    the mean twist of the samples.
+    """
     t0 = time.perf_counter()
     th = np.asarray(theta_star, float)
     M = len(th)
@@ -256,7 +260,10 @@ def fit_reduced(R_rel, p_rel, theta_star, cfg, max_iterations=30):
         r = twist_residuals(V + probe, th, quat_rel, p_rel)
         return loss.value_and_dvalue_dr(r[0])[0], wts * r[0], wts * (r[1:] - r[0]) / 1e-7, r[0]
 
-    V = geometry.relative_twists(R_rel, p_rel).sum(axis=0) / (th[-1] - th[0])
+    if V0 is None:
+        V = geometry.relative_twists(R_rel, p_rel).sum(axis=0) / (th[-1] - th[0])
+    else:
+        V = np.asarray(V0, float)
     cost, u, WJ, r = evaluate(V)
     damping, converged = 0.0, False
     for _ in range(max_iterations):
