@@ -1,9 +1,8 @@
 # One trial of the adaptation experiments (issue 13): the screw skill learned
 # from the unfinished (60%) demonstration with its fitted pitch made 10% too
 # large (learning.injection, learning/injection.py), run in reverse with the
-# online screw adaptation on (controller.adaptation). The sweeps are in
-# experiments/pending_conditions/ until the trials sweep's conditions carry
-# learning: and controller: overlays.
+# online screw adaptation on (controller.adaptation). The sweeps:
+# experiments/adaptation_{pitch,tilt,novel_pitch}.yaml.
 # Run with: screwlfd run experiments/adaptation_screw_pitch_reverse.yaml
 # (the estimate as it runs: PYTHONPATH=. python scripts/adaptation_trace.py THIS_FILE)
 task: screw

@@ -38,7 +38,7 @@ def _load(tmp_path, text):
 
 def test_the_keys_of_committed_paper_table_rows_are_unchanged():
     rows = [json.loads(line) for line in
-            (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()[:3]]
+            (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
     jobs, _ = plan(sweep, [])
     keys = {j.key for j in jobs}
@@ -65,6 +65,22 @@ def test_conditions_apply_and_enter_rows_and_keys(tmp_path):
     assert not {j.key for j in plain} & {j.key for j in jobs}
 
 
+def test_conditions_overlay_controller_and_learning(tmp_path):
+    sweep = _load(tmp_path, SWEEP + """conditions:
+  - {name: adapt_off}
+  - name: adapt_on
+    controller: {adaptation: {enabled: true}}
+    learning: {injection: {pitch_error_fraction: 0.06}}
+""")
+    off, on = (experiment_for(sweep, c) for c in cells(sweep)[::2])
+    assert (off.controller.adaptation.enabled, on.controller.adaptation.enabled) == (False, True)
+    assert on.learning.injection.pitch_error_fraction == 0.06
+    assert off.learning.injection.pitch_error_fraction == 0.0
+    # the rest of the sections stays the task experiment's
+    assert on.controller.limits == off.controller.limits
+    assert on.learning.segmentation == off.learning.segmentation
+
+
 def test_key_dict_drops_added_fields_at_their_old_value_only():
     d = {"fixture_error_scale": 1.0, "station": {"ft_sensor": {"tare_window_s": 0.2, "seed": 0}}}
     assert key_dict(d) == {"station": {"ft_sensor": {"seed": 0}}}
@@ -78,6 +94,10 @@ def test_key_dict_drops_added_fields_at_their_old_value_only():
      r"conditions\[0\]\.station\.ft_sensor\.force_noise"),
     ([{"name": "a", "station": {"ft_sensor": {"force_noise_std": -1}}}], "force_noise_std"),
     ([{"station": {}}], r"conditions\[0\]\.name"),
+    ([{"name": True}], "quote it"),
+    ([{"name": "a", "controller": {"adaptation": {"enable": True}}}],
+     r"conditions\[0\]\.controller\.adaptation\.enable"),
+    ([{"name": "a", "learning": {"injection": []}}], r"conditions\[0\]\.learning\.injection"),
     ([{"name": "a"}, {"name": "a"}], "listed twice"),
     ([{"name": "a", "fixture_error_scale": "x"}], "fixture_error_scale"),
     ([], "non-empty list"),

@@ -5,9 +5,11 @@
       - name: noisy_ft
         station: {ft_sensor: {force_noise_std: 0.3, bias: [0.05, 0, 0, 1.5, 0, 0]}}
       - {name: fixture_x2, fixture_error_scale: 2}
+      - {name: adapt_on, controller: {adaptation: {enabled: true}}}
 
-Each condition lays its `station:` (the fields of an experiment's station:
-section) over the task experiment's station, multiplies the
+Each condition lays its `station:`, `controller:` and `learning:` (the
+fields of an experiment's sections of those names) over the task
+experiment's, multiplies the
 experiment's fixture_error_scale by its own, and draws the sensor noise
 with the trial's randomization seed (unless it sets ft_sensor.seed). A condition's name is part of
 each row (`condition`) and of its resume key; a sweep without conditions
@@ -15,14 +17,18 @@ has rows and keys as before conditions existed (`key_dict`).
 """
 
 import copy
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 from screwlfd_drake.config_io import check_tree, overlay
+from screwlfd_drake.controller.config import AdaptationConfig, ControllerConfig
 from screwlfd_drake.errors import UserError
+from screwlfd_drake.learning.config import InjectionConfig, LearningConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
 
-_FIELDS = ("name", "station", "fixture_error_scale")
+_FIELDS = ("name", "station", "controller", "learning", "fixture_error_scale")
+_SECTIONS = {"station": StationConfig, "controller": ControllerConfig, "learning": LearningConfig}
 
 
 @dataclass
@@ -30,6 +36,8 @@ class Condition:
     name: str
     station: dict = field(default_factory=dict)   # a station: section, as parsed
     fixture_error_scale: float = 1.0
+    controller: dict = field(default_factory=dict)   # a controller: section, as parsed
+    learning: dict = field(default_factory=dict)     # a learning: section, as parsed
 
 
 def parse_conditions(tree, label):
@@ -37,7 +45,7 @@ def parse_conditions(tree, label):
     `conditions[i].field` on a bad entry."""
     if not isinstance(tree, list) or not tree:
         raise UserError(f"{label}: conditions: expected a non-empty list of "
-                        "{name, station, fixture_error_scale}")
+                        "{name, station, controller, learning, fixture_error_scale}")
     out = []
     for i, item in enumerate(tree):
         where = f"conditions[{i}]"
@@ -49,7 +57,8 @@ def parse_conditions(tree, label):
                                 f"{', '.join(_FIELDS)})")
         name = item.get("name")
         if not isinstance(name, str) or not name.strip():
-            raise UserError(f"{label}: {where}.name: a non-empty name is needed")
+            hint = " (YAML reads on/off/yes/no as booleans: quote it)" if isinstance(name, bool) else ""
+            raise UserError(f"{label}: {where}.name: a non-empty name is needed, got {name!r}{hint}")
         if name in (c.name for c in out):
             raise UserError(f"{label}: {where}.name: {name!r} is listed twice")
         scale = item.get("fixture_error_scale", 1.0)
@@ -57,14 +66,18 @@ def parse_conditions(tree, label):
                 or not math.isfinite(scale) or not 0.0 <= scale <= 100.0:
             raise UserError(f"{label}: {where}.fixture_error_scale: expected a number in "
                             f"[0, 100], got {scale!r}")
-        station = item.get("station") or {}
-        if not isinstance(station, dict):
-            raise UserError(f"{label}: {where}.station: expected a mapping (an experiment's "
-                            "station: section)")
-        check_tree(station, StationConfig, f"{where}.station", label)
-        check_station_config(overlay(StationConfig(), station, f"{where}.station", label),
+        sections = {}
+        for section, schema in _SECTIONS.items():
+            tree = item.get(section) or {}
+            if not isinstance(tree, dict):
+                raise UserError(f"{label}: {where}.{section}: expected a mapping (an "
+                                f"experiment's {section}: section)")
+            check_tree(tree, schema, f"{where}.{section}", label)
+            sections[section] = tree
+        check_station_config(overlay(StationConfig(), sections["station"], f"{where}.station", label),
                              f"{label}: {where}")
-        out.append(Condition(name, station, float(scale)))
+        out.append(Condition(name, sections["station"], float(scale), sections["controller"],
+                             sections["learning"]))
     return out
 
 
@@ -73,7 +86,10 @@ def apply(e, condition, seed):
     seed `seed`: the sensor's noise seed is the trial's seed unless the
     condition sets ft_sensor.seed, so each trial of a cell draws its own noise."""
     e.station.ft_sensor.seed = seed
-    e.station = overlay(e.station, condition.station, "station", f"condition {condition.name}")
+    label = f"condition {condition.name}"
+    e.station = overlay(e.station, condition.station, "station", label)
+    e.controller = overlay(e.controller, condition.controller, "controller", label)
+    e.learning = overlay(e.learning, condition.learning, "learning", label)
     e.fixture_error_scale *= condition.fixture_error_scale
     return e
 
@@ -82,7 +98,9 @@ def apply(e, condition, seed):
 # value every older row ran with: left out of the key at that value, so a
 # sweep resumes on its old rows.
 _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
-                 ("station", "ft_sensor", "tare_window_s"): 0.2}
+                 ("station", "ft_sensor", "tare_window_s"): 0.2,
+                 ("controller", "adaptation"): dataclasses.asdict(AdaptationConfig()),
+                 ("learning", "injection"): dataclasses.asdict(InjectionConfig())}
 
 
 def key_dict(experiment: dict):

@@ -3,9 +3,7 @@
 # direction turned by 2 or 4 deg (learning.injection.tilt_deg,
 # learning/injection.py), forward and reverse, 5 fixture seeds, without and
 # with the adaptation: 4 conditions x 2 tasks x 2 directions x 5 = 80 trials.
-# NEEDS the trials sweep's `conditions:` (branch robust) to carry `learning:`
-# and `controller:` overlays (see docs/decisions.md, "Online screw adaptation").
-# Run with: screwlfd evaluate experiments/pending_conditions/adaptation_tilt.yaml -o report/adaptation_tilt
+# Run with: screwlfd evaluate experiments/adaptation_tilt.yaml -o report/adaptation_tilt
 kind: trials
 methods: [ours]
 tasks: [peg, lock]

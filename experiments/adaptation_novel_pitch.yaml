@@ -2,9 +2,7 @@
 # item 3): the M6 x 1.0 screw driven by the skill learned from the M8 x 1.25
 # demonstration (tasks/novel.py, experiments/novel_screw_pitch_DIRECTION.yaml),
 # forward and reverse, 5 fixture seeds, without and with the adaptation: 20 trials.
-# NEEDS the trials sweep's `conditions:` (branch robust) to carry `controller:`
-# overlays (see docs/decisions.md, "Online screw adaptation").
-# Run with: screwlfd evaluate experiments/pending_conditions/adaptation_novel_pitch.yaml -o report/adaptation_novel_pitch
+# Run with: screwlfd evaluate experiments/adaptation_novel_pitch.yaml -o report/adaptation_novel_pitch
 kind: trials
 methods: [ours]
 tasks: [novel_screw_pitch]

@@ -3,9 +3,7 @@
 # too large (learning.injection.pitch_error_fraction, learning/injection.py),
 # forward and reverse, 5 fixture seeds, without and with the adaptation
 # (controller.adaptation.enabled): 6 conditions x 2 directions x 5 = 60 trials.
-# NEEDS the trials sweep's `conditions:` (branch robust) to carry `learning:`
-# and `controller:` overlays (see docs/decisions.md, "Online screw adaptation").
-# Run with: screwlfd evaluate experiments/pending_conditions/adaptation_pitch.yaml -o report/adaptation_pitch
+# Run with: screwlfd evaluate experiments/adaptation_pitch.yaml -o report/adaptation_pitch
 kind: trials
 methods: [ours]
 tasks: [screw]
