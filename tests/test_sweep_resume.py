@@ -72,7 +72,7 @@ def test_rerun_runs_only_the_trial_not_done(resumed):
     assert len(now) == 2 and now[0] == after_interrupt[0]
     assert sorted(json.loads(line)["seed"] for line in now) == [1, 2]
     md = (out / "trials.md").read_text()
-    assert "2 simulated trials" in md and "| ours | 0/2 |" in md
+    assert "2 simulated trials" in md and "| ours | 0/2 (5) |" in md
     assert (out / "trials.png").read_bytes()[:4] == b"\x89PNG"
     assert len((out / "trials.csv").read_text().splitlines()) == 3
 

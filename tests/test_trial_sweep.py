@@ -24,7 +24,9 @@ def test_cells_cover_the_whole_sweep():
 def test_table_counts_successes_per_cell_and_direction():
     sweep = TrialSweep(methods=["ours", "dmp"], tasks=["peg", "lock"], trials_per_cell=5)
     rows = _rows(sweep, lambda m, t, d, demo, s: m == "ours" or (t == "peg" and s <= 2))
-    text = table(rows, sweep, "complete")
+    text = table(rows, sweep, "complete", with_paper=False)
+    # the paper's count beside ours where it has the cell
+    assert table(rows, sweep, "complete").splitlines()[2].startswith("| ours | 5/5 (5) |")
     ours = next(line for line in text.splitlines() if line.startswith("| ours"))
     dmp = next(line for line in text.splitlines() if line.startswith("| dmp"))
     assert ours == "| ours | 5/5 | 5/5 | 5/5 | 5/5 | 10/10 | 10/10 |"

@@ -6,12 +6,19 @@ over the randomization and teacher seeds. The report is built from whatever
 rows exist (`screwlfd evaluate --report-only DIR` at any point): a cell not
 yet run counts only the trials done, and the heading says how many are.
 A sweep with conditions has the tables once per condition, and
-robustness.md / robustness.png (evaluation/robustness_report.py).
+robustness.md / robustness.png (evaluation/robustness_report.py). Where the
+paper has the same cell (data/paper_results.yaml: its methods and tasks,
+5 trials a cell), the cell shows the paper's count beside ours,
+`4/5 (5)`, and the plot marks it.
 """
 
 import csv
+import functools
 import io
 
+import yaml
+
+from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.tasks import task_info
 
 CSV_FIELDS = ["condition", "method", "task", "direction", "demonstration", "teacher_seed", "seed",
@@ -25,8 +32,20 @@ def _select(rows, method, task, direction, demonstration):
             == (method, task, direction, demonstration)]
 
 
-def table(rows, sweep, demonstration):
-    """The paper's table (markdown) of one demonstration kind: successes / trials."""
+@functools.lru_cache(maxsize=1)
+def _paper():
+    return yaml.safe_load((DATA_DIR / "paper_results.yaml").read_text())
+
+
+def paper_successes(method, task, direction, demonstration):
+    """The paper's successes out of 5 in that cell, or None if it has no such cell."""
+    cell = _paper()["success"].get(demonstration, {}).get(method, {}).get(direction, {})
+    return cell.get(task)
+
+
+def table(rows, sweep, demonstration, with_paper=True):
+    """The paper's table (markdown) of one demonstration kind: successes /
+    trials, and the paper's successes out of 5 in brackets where it has the cell."""
     tasks = sweep.tasks
     head = "| Method | " + " | ".join(
         f"{d[:3].title()} {task_info(t).label}" for d in sweep.directions for t in tasks) + " | " + \
@@ -37,12 +56,16 @@ def table(rows, sweep, demonstration):
         totals = []
         for d in sweep.directions:
             ok_all = n_all = 0
+            papers = []
             for t in tasks:
                 sel = _select(rows, method, t, d, demonstration)
                 ok = sum(bool(r["success"]) for r in sel)
-                cells_.append(f"{ok}/{len(sel)}")
+                paper = paper_successes(method, t, d, demonstration) if with_paper else None
+                papers.append(paper)
+                cells_.append(f"{ok}/{len(sel)}" + ("" if paper is None else f" ({paper})"))
                 ok_all, n_all = ok_all + ok, n_all + len(sel)
-            totals.append(f"{ok_all}/{n_all}")
+            totals.append(f"{ok_all}/{n_all}" + (
+                "" if None in papers else f" ({sum(papers)}/{5 * len(papers)})"))
         lines.append(f"| {method} | " + " | ".join(cells_) + " | " + " | ".join(totals) + " |")
     return "\n".join(lines)
 
@@ -60,6 +83,10 @@ def report_files(rows, sweep, command, total=None):
     if total is not None and len(rows) < total:
         md += [f"**Partial: {len(rows)} of {total} trials done**; cells count the trials done.",
                ""]
+    with_paper = not sweep.conditions
+    if with_paper:
+        md += ["In brackets: the paper's successes out of 5 in the same cell (its Tables I "
+               "and II), where it has one.", ""]
     for condition in [c.name for c in sweep.conditions] or [None]:
         sel = rows if condition is None else [r for r in rows if r.get("condition") == condition]
         if condition is not None:
@@ -69,7 +96,7 @@ def report_files(rows, sweep, command, total=None):
                 "unfinished (contact phase kept: " + ", ".join(
                     f"{t} {sweep.unfinished_fraction[t]:.0%}" for t in sweep.tasks) + ")")
             md += [f"## Learned from {title} demonstrations", "",
-                   table(sel, sweep, demonstration), ""]
+                   table(sel, sweep, demonstration, with_paper), ""]
     failures = [r for r in rows if not r["success"]]
     if failures:
         md += ["## Why trials failed", "",
@@ -101,6 +128,7 @@ def _plot(rows, sweep):
     groups = [(d, t) for d in sweep.directions for t in sweep.tasks]
     fig, axes = plt.subplots(1, len(sweep.demonstrations), figsize=(6 * len(sweep.demonstrations), 4),
                              squeeze=False)
+    marked = False
     width = 0.8 / len(sweep.methods)
     for ax, demonstration in zip(axes[0], sweep.demonstrations):
         for k, method in enumerate(sweep.methods):
@@ -108,7 +136,14 @@ def _plot(rows, sweep):
             for d, t in groups:
                 sel = _select(rows, method, t, d, demonstration)
                 rates.append(np.mean([bool(r["success"]) for r in sel]) if sel else 0.0)
-            ax.bar(np.arange(len(groups)) + k * width, rates, width, label=method)
+            x = np.arange(len(groups)) + k * width
+            ax.bar(x, rates, width, label=method)
+            paper = [paper_successes(method, t, d, demonstration) for d, t in groups]
+            shown = [(xi, p / 5.0) for xi, p in zip(x, paper) if p is not None]
+            if shown and not sweep.conditions:
+                ax.scatter(*zip(*shown), marker="_", s=120, color="black", zorder=3,
+                           label=None if marked else "paper")
+                marked = True
         ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2)
         ax.set_xticklabels([f"{d[:3]}\n{task_info(t).label}" for d, t in groups], fontsize=8)
         ax.set_ylim(0, 1.05)
