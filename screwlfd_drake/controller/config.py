@@ -136,10 +136,13 @@ class SupervisorConfig:
     no_contact_grace_s: float = 1.0
     # Ours, off by default (the paper has no such rule): a first forward
     # primitive whose measured progress stalls below this fraction of its
-    # demonstrated theta_end is taken as blocked: spiral search, then the
-    # primitive again (see SkillSupervisor). 0.2 rescues a demonstration
-    # whose short slide into the hole the segmentation merged away; but a
-    # run already at the end of travel at contact then searches in vain.
+    # demonstrated theta_end falls back by its evidence (controller/evidence.py,
+    # decisions E9, E13): one spiral search when its direction is trusted and
+    # along the tool's axis, the tool's axis when it is trusted and off it,
+    # the next primitive (or the tool's axis) when it is not trusted. 0.2
+    # rescues a demonstration whose short slide into the hole the
+    # segmentation merged away; but a run already at the end of travel at
+    # contact then searches in vain.
     early_stall_fraction: float = 0.0
 
 
@@ -172,6 +175,26 @@ class AdaptationConfig:
 
 
 @dataclass
+class EvidenceConfig:
+    """Ours: how far the forward controller trusts its first primitive's direction.
+
+    A primitive's direction_uncertainty_rad (learning/evidence.py) above a
+    bound counts as no evidence for its direction, and the tool's z axis
+    (the axis it approached and pressed along) is used instead; a primitive
+    without evidence counts as certain. Rules: controller/evidence.py;
+    reasons: docs/decisions.md E13.
+    """
+
+    # The spiral search's re-alignment and the search's found test trust the
+    # first primitive's direction only up to this uncertainty (10 deg: a
+    # translation of less than ~6 mm, a rotation of less than ~6 deg).
+    max_insertion_uncertainty_rad: float = math.radians(10.0)
+    # A first translation primitive more uncertain than this runs along the
+    # tool's z axis instead of its fitted direction (inf: never).
+    max_first_translation_uncertainty_rad: float = math.radians(10.0)
+
+
+@dataclass
 class ControllerConfig:
     timestep_s: float = 0.001
     contact: ContactDetectionConfig = field(default_factory=ContactDetectionConfig)
@@ -188,6 +211,7 @@ class ControllerConfig:
     approach: GuardedApproachConfig = field(default_factory=GuardedApproachConfig)
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
     adaptation: AdaptationConfig = field(default_factory=AdaptationConfig)
+    evidence: EvidenceConfig = field(default_factory=EvidenceConfig)
 
 
 def controller_config_for_task(task):

@@ -35,11 +35,12 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
+from screwlfd_drake.controller import evidence
 from screwlfd_drake.controller.config import ControllerConfig
 from screwlfd_drake.systems.cartesian_admittance import CartesianAdmittance
 from screwlfd_drake.systems.contact_detector import ContactDetector
 from screwlfd_drake.systems.dmp_source import DmpSource
-from screwlfd_drake.systems.modes import PoseSource
+from screwlfd_drake.systems.modes import EarlyStallFallback, PoseSource
 from screwlfd_drake.systems.online_screw_adaptation import OnlineScrewAdaptation
 from screwlfd_drake.systems.pose_selector import PoseSelector
 from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
@@ -65,7 +66,8 @@ def build_controller_for_skill(skill, direction, config=None):
     """
     config = ControllerConfig() if config is None else config
     if direction == "forward":
-        direction_W = insertion_direction_W(skill)
+        direction_W = insertion_direction_W(
+            skill, max_uncertainty_rad=config.evidence.max_insertion_uncertainty_rad)
         # The search is over once the tool is at the depth the demonstrated
         # first primitive started at (an object set down, no insertion along
         # the tool axis) or a drop's travel past it (an insertion the approach
@@ -85,7 +87,7 @@ def build_controller_for_skill(skill, direction, config=None):
 # insertion along it (the battery's slide along the channel after the cell is
 # set down): the search then keeps the orientation and looks for the
 # demonstrated entrance depth instead.
-MAX_REALIGNMENT_RAD = np.pi / 4
+MAX_REALIGNMENT_RAD = evidence.MAX_AXIS_ANGLE_RAD
 
 
 def measured_tilt_rad(skill):
@@ -97,16 +99,22 @@ def measured_tilt_rad(skill):
     return float(np.arccos(np.clip(skill.alignment_cosine, -1.0, 1.0)))
 
 
-def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD):
+def insertion_direction_W(skill, max_angle_rad=MAX_REALIGNMENT_RAD, max_uncertainty_rad=np.inf):
     """The world direction the spiral search turns the tool's z axis onto, or None.
 
     The first primitive's direction s (its axis, for a screw), taken into
     the world through the demonstrated contact orientation, when it lies
     within max_angle_rad of the tool's z axis there; None otherwise: then
     the search keeps the tool's orientation and presses along its z axis.
+    A first primitive whose direction uncertainty is above
+    max_uncertainty_rad gives the tool's z axis at contact (no turn; an
+    insertion along the tool's axis).
     """
     R_WC = skill.X_WE_contact().rotation().matrix()
-    s_W = R_WC @ np.asarray(skill.primitives[0].s, float)
+    first = skill.primitives[0]
+    if evidence.direction_uncertainty_rad(first) > max_uncertainty_rad:
+        return R_WC[:, 2].copy()
+    s_W = R_WC @ np.asarray(first.s, float)
     s_W = s_W / np.linalg.norm(s_W)
     return s_W if s_W @ R_WC[:, 2] >= np.cos(max_angle_rad) else None
 
@@ -135,6 +143,9 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     to count as found (SpiralSearch's default: drop_travel_m short of it).
     max_realignment_rad: the largest turn of the tool's z axis the search
     makes toward insertion_direction_W.
+    Forward, the first primitive's evidence decides whether it runs along
+    its fitted direction and how an early stall falls back
+    (controller/evidence.py, config.evidence).
     """
     if direction not in ("forward", "reverse"):
         raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -144,9 +155,17 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     add = b.AddNamedSystem
     fraction = config.supervisor.early_stall_fraction
     early_stall = fraction * abs(float(primitives[0].theta_end)) if forward and fraction > 0 else None
+    n_primitives = len(primitives)
+    fallback = EarlyStallFallback.SPIRAL
+    if forward:
+        primitives, _ = evidence.run_first_along_tool_axis(primitives, config.evidence)
+        if early_stall is not None:
+            fallback = evidence.early_stall_fallback(primitives, config.evidence)
+        if fallback == EarlyStallFallback.APPROACH:  # run as primitive index n
+            primitives = primitives + [evidence.approach_primitive(primitives[0], config.approach)]
     supervisor = add("supervisor", SkillSupervisor(
-        direction, len(primitives), needs_alignment and forward, config.regrasp, config.supervisor, dt,
-        free_space=dmp is not None, early_stall_theta=early_stall))
+        direction, n_primitives, needs_alignment and forward, config.regrasp, config.supervisor, dt,
+        free_space=dmp is not None, early_stall_theta=early_stall, early_stall_fallback=fallback))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
     adapt = config.adaptation.enabled
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
@@ -199,7 +218,7 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         wire(generator, "X_WE_desired", selector, "X_WE_primitive")
         b.ExportOutput(contact.GetOutputPort("contact"), "contact")
         wire(generator, "theta_measured", supervisor, "theta_measured")
-        if needs_alignment or early_stall is not None:
+        if needs_alignment or fallback == EarlyStallFallback.SPIRAL and early_stall is not None:
             spiral = add("spiral_search", SpiralSearch(config.spiral, insertion_direction_W, dt,
                                                        entrance_point_W, max_realignment_rad,
                                                        past_entrance_m))

@@ -22,9 +22,9 @@ import math
 from dataclasses import dataclass, field
 
 from screwlfd_drake.config_io import check_tree, overlay
-from screwlfd_drake.controller.config import AdaptationConfig, ControllerConfig
+from screwlfd_drake.controller.config import AdaptationConfig, ControllerConfig, EvidenceConfig
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.learning.config import InjectionConfig, LearningConfig
+from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
 
 _FIELDS = ("name", "station", "controller", "learning", "fixture_error_scale")
@@ -100,7 +100,14 @@ def apply(e, condition, seed):
 _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("station", "ft_sensor", "tare_window_s"): 0.2,
                  ("controller", "adaptation"): dataclasses.asdict(AdaptationConfig()),
-                 ("learning", "injection"): dataclasses.asdict(InjectionConfig())}
+                 ("learning", "injection"): dataclasses.asdict(InjectionConfig()),
+                 # The evidence rules leave every bundled (teacher seed 0) trial
+                 # bit-identical (docs/decisions.md E13).
+                 ("controller", "evidence"): dataclasses.asdict(EvidenceConfig()),
+                 ("learning", "screw_fit", "direction_resolution_m"):
+                     ScrewFitConfig().direction_resolution_m,
+                 ("learning", "screw_fit", "direction_resolution_rad"):
+                     ScrewFitConfig().direction_resolution_rad}
 
 
 def key_dict(experiment: dict):

@@ -49,6 +49,11 @@ class ScrewFitConfig:
     resample_points: int = 100        # ours: samples after uniform-progress resampling
     # Ours: a segment whose accumulated rotation is below this is a pure translation.
     pure_translation_rotation_deg: float = 5.0
+    # Ours: the sideways play a demonstration in contact can leave unseen
+    # (the peg's 0.5 mm radial clearance, the lock's 0.4 mm keyway play), the
+    # floor of a primitive's direction uncertainty (learning/evidence.py).
+    direction_resolution_m: float = 0.0005
+    direction_resolution_rad: float = 0.0087  # 0.5 deg
     solver: str = "snopt"             # snopt | ipopt | nlopt
 
 

@@ -33,11 +33,13 @@ that pose is better averaged by the smoothing than the first one).
 
 import time
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
 from screwlfd_drake import geometry
 from screwlfd_drake.learning.config import ScrewFitConfig
+from screwlfd_drake.learning.evidence import Evidence, screw_evidence, translation_evidence
 
 # Length that converts translation to the same footing as rotation when
 # measuring progress (1 rad ~ 0.1 m); it only matters for noise.
@@ -53,6 +55,9 @@ class Primitive:
     kind 'translation': unit direction s, q = 0, h = inf, theta_end the
     demonstrated distance (m). duration_s is the demonstrated duration of the
     motion, so theta_end / duration_s is its nominal progress speed.
+    evidence: the motion it was fitted on and its direction's uncertainty
+    (learning/evidence.py); None (unknown: a hand-made primitive, an older
+    skill file) counts as certain.
     """
 
     kind: str
@@ -61,6 +66,7 @@ class Primitive:
     h: float
     theta_end: float
     duration_s: float
+    evidence: Optional[Evidence] = None
 
     def screw(self):
         return geometry.Screw(self.kind, np.asarray(self.s, float), np.asarray(self.q, float),
@@ -83,18 +89,23 @@ class Primitive:
         just -xi: s -> -s with the same line and pitch.
         """
         return Primitive(self.kind, -np.asarray(self.s, float), np.asarray(self.q, float).copy(),
-                         self.h, self.theta_end, self.duration_s)
+                         self.h, self.theta_end, self.duration_s, self.evidence)
 
     def to_dict(self):
-        return {"kind": self.kind, "s": [float(x) for x in self.s],
-                "q": [float(x) for x in self.q],
-                "h": float(self.h),
-                "theta_end": float(self.theta_end), "duration_s": float(self.duration_s)}
+        d = {"kind": self.kind, "s": [float(x) for x in self.s],
+             "q": [float(x) for x in self.q],
+             "h": float(self.h),
+             "theta_end": float(self.theta_end), "duration_s": float(self.duration_s)}
+        if self.evidence is not None:
+            d["evidence"] = self.evidence.to_dict()
+        return d
 
     @classmethod
     def from_dict(cls, d):
+        evidence = d.get("evidence")
         return cls(str(d["kind"]), np.array(d["s"], float), np.array(d["q"], float), float(d["h"]),
-                   float(d["theta_end"]), float(d["duration_s"]))
+                   float(d["theta_end"]), float(d["duration_s"]),
+                   None if evidence is None else Evidence.from_dict(evidence))
 
 
 @dataclass
@@ -357,9 +368,11 @@ def fit_segment(t, R, p, config=None, variant="reduced", solver=None):
     # the smoothed trajectory is better averaged than the segment's first.
     ref = min(int(np.searchsorted(prog, 0.5)), len(p) - 1)
     R_rel, p_rel = relative_poses(R, p, ref)
-    if accumulated_rotation(R, p) < np.deg2rad(cfg.pure_translation_rotation_deg):
+    rotation = accumulated_rotation(R, p)
+    if rotation < np.deg2rad(cfg.pure_translation_rotation_deg):
         d, dist = fit_translation(R_rel, p_rel)
-        return Primitive("translation", d, np.zeros(3), float("inf"), dist, duration), None
+        evidence = translation_evidence(p_rel, d, rotation, cfg.direction_resolution_m)
+        return Primitive("translation", d, np.zeros(3), float("inf"), dist, duration, evidence), None
     idx = uniform_progress_indices(prog, cfg.resample_points)
     Rr, pr, th = R_rel[idx], p_rel[idx], prog[idx] - prog[ref]
     if solver is None and variant != "reduced":
@@ -371,4 +384,6 @@ def fit_segment(t, R, p, config=None, variant="reduced", solver=None):
     if theta_end < 0:
         s, theta_end = -s, -theta_end
     q = q - (q @ s) * s
-    return Primitive("screw", s, q, h, theta_end, duration), report
+    evidence = screw_evidence(theta_end, report.rms_rotation, rotation, float(np.linalg.norm(p[-1] - p[0])),
+                              cfg.direction_resolution_rad)
+    return Primitive("screw", s, q, h, theta_end, duration, evidence), report

@@ -72,3 +72,11 @@ class LimitReason(IntEnum):
     FORCE = 1           # |F| above force_limit_N
     TORQUE = 2          # torque perpendicular to the tool z axis above torque_limit_Nm
     TZ = 3              # |tz| above tz_limit_Nm
+
+
+class EarlyStallFallback(IntEnum):
+    """Where a first forward primitive that stalls early goes (controller/evidence.py)."""
+
+    SPIRAL = 0          # one spiral search, then the primitive again
+    NEXT = 1            # on to the next primitive, as any stall
+    APPROACH = 2        # a translation along the tool's z axis (primitive index n), then on

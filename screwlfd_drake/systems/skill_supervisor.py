@@ -8,7 +8,8 @@ from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import (
-    TERMINAL_MODES, AdmittanceMode, EndReason, Flag, PoseSource, SkillMode, SpiralStatus)
+    TERMINAL_MODES, AdmittanceMode, EarlyStallFallback, EndReason, Flag, PoseSource, SkillMode,
+    SpiralStatus)
 
 _ON = float(Flag.ON)
 _FOUND, _EXHAUSTED = float(SpiralStatus.FOUND), float(SpiralStatus.EXHAUSTED)
@@ -108,8 +109,12 @@ class SkillSupervisor(LeafSystem):
 
     Early stall (ours; `early_stall_theta` None disables it): a first
     forward primitive that stalls with theta_measured below
-    early_stall_theta, before any search, goes to SPIRAL_SEARCH once, then
-    PRIMITIVE 0 again.
+    early_stall_theta, before any search, falls back by
+    `early_stall_fallback` (an EarlyStallFallback, chosen from its evidence
+    by controller/evidence.py): SPIRAL, to SPIRAL_SEARCH once, then
+    PRIMITIVE 0 again; NEXT, on as any stall; APPROACH, to PRIMITIVE n (one
+    past the last: the generator's extra translation along the tool's
+    axis), then PRIMITIVE 1, or DONE (COMPLETED) when n is 1.
 
     Handover: every transition spends one tick in which the new epoch and
     enables are visible while pose_source and rewind_angle still hold, so a
@@ -120,7 +125,8 @@ class SkillSupervisor(LeafSystem):
     """
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
-                 config=SupervisorConfig(), period_s=1e-3, free_space=True, early_stall_theta=None):
+                 config=SupervisorConfig(), period_s=1e-3, free_space=True, early_stall_theta=None,
+                 early_stall_fallback=EarlyStallFallback.SPIRAL):
         super().__init__()
         if direction not in ("forward", "reverse"):
             raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -131,6 +137,7 @@ class SkillSupervisor(LeafSystem):
         self._n = int(n_primitives)
         self._align = bool(needs_alignment)
         self._early_stall = None if early_stall_theta is None else float(early_stall_theta)
+        self._fallback = EarlyStallFallback(early_stall_fallback)
         self._regrasp = regrasp
         self._config = config
         self._inputs = {name: self.DeclareVectorInputPort(name, 1) for name in (
@@ -261,8 +268,15 @@ class SkillSupervisor(LeafSystem):
                 return self._enter(ph, t, SkillMode.RELEASED)
             return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
         if stalled:
+            if ph.index == self._n:  # the APPROACH fallback stalled: on as after the first
+                if self._n > 1:
+                    return self._enter(ph, t, SkillMode.PRIMITIVE, index=1)
+                return self._enter(ph, t, SkillMode.DONE, EndReason.COMPLETED)
             if self._blocked_early(ph, context):
-                return self._enter(ph, t, SkillMode.SPIRAL_SEARCH)
+                if self._fallback == EarlyStallFallback.SPIRAL:
+                    return self._enter(ph, t, SkillMode.SPIRAL_SEARCH)
+                if self._fallback == EarlyStallFallback.APPROACH:
+                    return self._enter(ph, t, SkillMode.PRIMITIVE, index=self._n)
             if not last:
                 return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
             reason = EndReason.COMPLETED if self._forward else EndReason.STALLED

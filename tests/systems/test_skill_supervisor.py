@@ -3,7 +3,8 @@ import math
 import pytest
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
-from screwlfd_drake.systems.modes import AdmittanceMode, EndReason, PoseSource, SkillMode, SpiralStatus
+from screwlfd_drake.systems.modes import (
+    AdmittanceMode, EarlyStallFallback, EndReason, PoseSource, SkillMode, SpiralStatus)
 from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
 from tests.systems.helpers import advance_ticks, simulator_for, value
 
@@ -13,9 +14,11 @@ FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_
 
 class Harness:
     def __init__(self, direction="forward", n=2, align=False, regrasp=RegraspConfig(),
-                 config=SupervisorConfig(), free_space=True, early_stall_theta=None):
+                 config=SupervisorConfig(), free_space=True, early_stall_theta=None,
+                 fallback=EarlyStallFallback.SPIRAL):
         self.system = SkillSupervisor(direction, n, align, regrasp, config, free_space=free_space,
-                                      early_stall_theta=early_stall_theta)
+                                      early_stall_theta=early_stall_theta,
+                                      early_stall_fallback=fallback)
         self.simulator, self.context = simulator_for(self.system)
         for name in FLAGS:
             self.set(name, 0.0)
@@ -223,6 +226,63 @@ def test_early_stall_of_the_first_primitive_runs_one_spiral_search():
     h.pulse("progress_done")  # stalls early again: searched once, so it ends
     assert h.mode() == SkillMode.DONE
     assert h.out("end_reason") == EndReason.COMPLETED
+
+
+def _stall_first_early(h):
+    """Contact, then the first primitive stalls at 1 mm of a 5 mm early threshold."""
+    h.tick(3)
+    h.pulse("contact")
+    h.tick(2)
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 0)
+    h.set("theta_measured", 0.001)
+    h.pulse("progress_done")
+    h.set("theta_measured", 0.0)
+
+
+def test_early_stall_with_the_next_fallback_goes_on_to_the_next_primitive():
+    h = Harness("forward", n=2, early_stall_theta=0.005, fallback=EarlyStallFallback.NEXT)
+    _stall_first_early(h)
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 1)
+    assert h.out("spiral_enable") == 0.0
+    h.tick(2)
+    h.pulse("progress_done")
+    assert (h.mode(), h.out("end_reason")) == (SkillMode.DONE, EndReason.COMPLETED)
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_early_stall_with_the_approach_fallback_runs_primitive_n_then_goes_on(n):
+    h = Harness("forward", n=n, early_stall_theta=0.005, fallback=EarlyStallFallback.APPROACH)
+    _stall_first_early(h)
+    # The approach translation is the generator's extra primitive, index n;
+    # it starts from the measured pose (a different primitive): admittance reset.
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, n)
+    assert h.out("admittance_mode") == AdmittanceMode.RESET
+    assert h.out("spiral_enable") == 0.0
+    h.tick(2)
+    h.set("theta_measured", 0.0)  # it stalls at once too: no second fallback
+    h.pulse("progress_done")
+    if n == 1:
+        assert (h.mode(), h.out("end_reason")) == (SkillMode.DONE, EndReason.COMPLETED)
+        return
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 1)
+    for k in range(2, n):
+        h.tick(2)
+        h.pulse("progress_done")
+        assert h.out("primitive_index") == k
+    h.tick(2)
+    h.pulse("progress_done")
+    assert (h.mode(), h.out("end_reason")) == (SkillMode.DONE, EndReason.COMPLETED)
+
+
+def test_the_fallbacks_leave_a_stall_past_the_threshold_alone():
+    for fallback in EarlyStallFallback:
+        h = Harness("forward", n=2, early_stall_theta=0.005, fallback=fallback)
+        h.tick(3)
+        h.pulse("contact")
+        h.tick(2)
+        h.set("theta_measured", 0.02)
+        h.pulse("progress_done")
+        assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 1)
 
 
 def test_a_stall_past_the_early_threshold_ends_normally():
