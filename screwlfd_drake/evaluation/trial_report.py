@@ -149,8 +149,10 @@ def _plot(rows, sweep):
         ax.set_ylim(0, 1.05)
         ax.set_ylabel("success rate")
         ax.set_title(f"{demonstration} demonstration")
-        ax.legend(fontsize=7)
-    fig.tight_layout()
+    # one legend under the panels, where it hides no bar
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     out = io.BytesIO()
     fig.savefig(out, format="png", dpi=110)
     plt.close(fig)
