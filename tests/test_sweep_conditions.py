@@ -1,5 +1,6 @@
 """A trials sweep's conditions: parsed, applied, in rows and keys; old keys unchanged."""
 
+import copy
 import json
 import subprocess
 import sys
@@ -12,6 +13,7 @@ from screwlfd_drake.evaluation.conditions import key_dict, parse_conditions
 from screwlfd_drake.evaluation.robustness_report import limit_ratios, past_limit_without_hold
 from screwlfd_drake.evaluation.sweeps import load_sweep
 from screwlfd_drake.evaluation.trial_report import report_files
+from screwlfd_drake.evaluation import trials as trial_sweep
 from screwlfd_drake.evaluation.trials import Job, base_row, cells, experiment_for, plan
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,13 +38,26 @@ def _load(tmp_path, text):
     return load_sweep(path)[1]
 
 
-def test_the_keys_of_committed_paper_table_rows_are_unchanged():
+def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatch):
+    # report/paper_tables ran before controller.probing.wrench_filter_s existed
+    # (the release test read the raw load, = 0): at that value every row keeps
+    # its key; at today's default (0.05 s) a rerun runs them again.
     rows = [json.loads(line) for line in
             (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
+    today = {j.key for j in plan(sweep, [])[0]}
+    original = trial_sweep._task_experiment
+
+    def as_run(task, direction):
+        e = copy.deepcopy(original(task, direction))
+        e.controller.probing.wrench_filter_s = 0.0
+        return e
+
+    monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)
     jobs, _ = plan(sweep, [])
     keys = {j.key for j in jobs}
     assert rows and all(r["key"] in keys for r in rows)
+    assert not today & {r["key"] for r in rows}
     assert all("condition" not in base_row(j) for j in jobs[:3])
 
 

@@ -107,6 +107,12 @@ class ReleaseProbingConfig:
     # read 0.05 and 0.013, while a blocked peg still reads 0.24-0.41 (2 Hz).
     radius_m: float = 0.0015
     frequency_hz: float = 1.0      # dither revolutions per second
+    # The release test reads the load of the wrench low-passed with this time
+    # constant (ProgressAdmittance's probe_load): with a real sensor's 0.3 N
+    # noise the per-tick median |L| of a free tool is 0.2 (the threshold is
+    # 0.1) and every reverse trial timed out; filtered, 0.03-0.06. The 1 Hz
+    # dither's contact load keeps 95% of its amplitude. 0 reads the raw load.
+    wrench_filter_s: float = 0.05
     load_threshold: float = 0.1    # released when median |L| over a window is below
 
 

@@ -170,7 +170,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     adapt = config.adaptation.enabled
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
     progress = add("progress_admittance", ProgressAdmittance(
-        primitives, config.load_translation, config.load_screw, config.progress, dt))
+        primitives, config.load_translation, config.load_screw, config.progress, dt,
+        probe_filter_s=0.0 if forward else config.probing.wrench_filter_s))
     selector = add("pose_selector", PoseSelector(_SELECTOR_NAMES, dt))
     admittance = add("cartesian_admittance", CartesianAdmittance(config.admittance_6d, dt))
 
@@ -231,7 +232,7 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
             wire(spiral, "realignment_E", generator, "realignment_E")
     else:
         prober = add("release_prober", ReleaseProber(config.probing, dt))
-        wire(progress, "load", prober, "load")
+        wire(progress, "probe_load", prober, "load")
         wire(generator, "axis_E", prober, "axis_E")
         wire(generator, "X_WE_desired", prober, "X_WE_nominal")
         wire(supervisor, "primitive_epoch", prober, "primitive_epoch")

@@ -107,7 +107,10 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("learning", "screw_fit", "direction_resolution_m"):
                      ScrewFitConfig().direction_resolution_m,
                  ("learning", "screw_fit", "direction_resolution_rad"):
-                     ScrewFitConfig().direction_resolution_rad}
+                     ScrewFitConfig().direction_resolution_rad,
+                 # Rows before it read the raw load (0); today's default differs,
+                 # so those rows run again (docs/decisions.md E14).
+                 ("controller", "probing", "wrench_filter_s"): 0.0}
 
 
 def key_dict(experiment: dict):

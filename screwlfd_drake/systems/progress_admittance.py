@@ -51,6 +51,7 @@ class ProgressAdmittance(LeafSystem):
     - theta_dot
     - done
     - load
+    - probe_load
     @endsystem
 
     - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
@@ -65,6 +66,12 @@ class ProgressAdmittance(LeafSystem):
     - done: a `Flag`, ON once theta_dot has stayed below termination_speed_fraction of
       the nominal speed for termination_duration_s (latched until restart).
     - load: the scalar load L of the last tick (see `wrench.scalar_load`).
+    - probe_load: L of the wrench low-passed with time constant
+      probe_filter_s (first order, restarted at the current wrench on every
+      epoch; = load when probe_filter_s is 0), for the release test: a real
+      wrist sensor's noise (0.3 N) alone gives a per-tick median |L| of
+      0.2, above the 0.1 release threshold, while the 1 Hz dither's
+      contact load passes a 50 ms filter almost whole.
 
     Per tick: L from the wrench about the axis, then the paper's
     M_theta v' + B_theta v = -L integrated exactly over the tick (L held),
@@ -74,7 +81,7 @@ class ProgressAdmittance(LeafSystem):
     """
 
     def __init__(self, primitives, load_translation=LoadWeights(), load_screw=LoadWeights(),
-                 config=ProgressAdmittanceConfig(), period_s=1e-3):
+                 config=ProgressAdmittanceConfig(), period_s=1e-3, probe_filter_s=0.0):
         super().__init__()
         if not primitives:
             raise ValueError("ProgressAdmittance needs at least one primitive")
@@ -90,6 +97,7 @@ class ProgressAdmittance(LeafSystem):
             self._weights.append(load_screw if primitive.kind == "screw" else load_translation)
         self._stall_fraction = config.termination_speed_fraction
         self._stall_ticks = max(1, round(config.termination_duration_s / period_s))
+        self._probe_alpha = period_s / (probe_filter_s + period_s) if probe_filter_s > 0 else None
 
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._axis = self.DeclareVectorInputPort("axis_E", 6)
@@ -105,6 +113,12 @@ class ProgressAdmittance(LeafSystem):
         self.DeclareStateOutputPort("theta_dot", self._theta_dot)
         self.DeclareStateOutputPort("done", self._done)
         self.DeclareStateOutputPort("load", self._load)
+        if self._probe_alpha is None:
+            self.DeclareStateOutputPort("probe_load", self._load)
+        else:
+            self._wrench_filtered = self.DeclareDiscreteState(6)
+            self._probe_load = self.DeclareDiscreteState(1)
+            self.DeclareStateOutputPort("probe_load", self._probe_load)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
@@ -117,12 +131,22 @@ class ProgressAdmittance(LeafSystem):
             state.get_mutable_vector(self._theta_dot).SetAtIndex(0, self._speed[index])
             state.get_mutable_vector(self._done).SetAtIndex(0, _OFF)
             state.get_mutable_vector(self._load).SetAtIndex(0, 0.0)
+            if self._probe_alpha is not None:
+                state.set_value(self._wrench_filtered, self._wrench.Eval(context))
+                state.get_mutable_vector(self._probe_load).SetAtIndex(0, 0.0)
             return
         if internal.epoch < 0 or self._enable.Eval(context)[0] != _ON:
             return
         i = internal.index
         axis = self._axis.Eval(context)
-        load = scalar_load(self._wrench.Eval(context), axis[:3], axis[3:], self._weights[i])
+        wrench = self._wrench.Eval(context)
+        load = scalar_load(wrench, axis[:3], axis[3:], self._weights[i])
+        if self._probe_alpha is not None:
+            filtered = context.get_discrete_state(self._wrench_filtered).get_value()
+            filtered = filtered + self._probe_alpha * (wrench - filtered)
+            state.set_value(self._wrench_filtered, filtered)
+            state.get_mutable_vector(self._probe_load).SetAtIndex(0, scalar_load(
+                filtered, axis[:3], axis[3:], self._weights[i]))
         # Exact step of v' = -(B v + L) / M with L held over the tick.
         steady = -load / self._damping[i]
         v = steady + (internal.v - steady) * self._decay[i]

@@ -146,6 +146,9 @@ def validate(e: Experiment, label="experiment"):
         bad("controller.adaptation.rate_hz", f"must be in [1, 1000], got {adaptation.rate_hz:g}")
     if adaptation.fit_points < 5:
         bad("controller.adaptation.fit_points", "must be at least 5")
+    if not 0.0 <= e.controller.probing.wrench_filter_s <= 1.0:
+        bad("controller.probing.wrench_filter_s",
+            f"must be in [0, 1] s, got {e.controller.probing.wrench_filter_s:g}")
     if not e.learning.injection.pitch_error_fraction > -1:
         bad("learning.injection.pitch_error_fraction", "must be above -1")
     if e.demonstration.file:

@@ -97,3 +97,50 @@ def test_disabled_progress_is_frozen():
     fix["enable"].FixValue(context, [0])
     advance_ticks(simulator, 100)
     assert value(system, context, "theta") == theta
+
+
+def _probe(filter_s, wrenches):
+    """probe_load and load after each of `wrenches` (one per tick), perp weights on."""
+    weights = LoadWeights(kF_par=1.0, kT_par=5.0, kF_perp=1.0, kT_perp=0.1)
+    system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig(),
+                                probe_filter_s=filter_s)
+    simulator, context = simulator_for(system)
+    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
+                    ("primitive_epoch", [1]), ("enable", [1])):
+        system.GetInputPort(name).FixValue(context, v)
+    port = system.GetInputPort("wrench_E")
+    port.FixValue(context, wrenches[0])
+    advance_ticks(simulator, 1)
+    probe, raw = [], []
+    for w in wrenches:
+        port.FixValue(context, w)
+        advance_ticks(simulator, 1)
+        probe.append(value(system, context, "probe_load"))
+        raw.append(value(system, context, "load"))
+    return np.array(probe), np.array(raw)
+
+
+def test_probe_load_without_a_filter_is_the_load():
+    rng = np.random.default_rng(1)
+    probe, raw = _probe(0.0, rng.normal(0.0, 0.3, (200, 6)))
+    assert np.array_equal(probe, raw)
+
+
+def test_probe_load_filters_sensor_noise_below_the_release_threshold():
+    # A real wrist sensor's noise, no contact: the per-tick median |L| is far
+    # above the 0.1 release threshold, the filtered one well below it.
+    rng = np.random.default_rng(2)
+    noise = np.hstack([rng.normal(0.0, 0.01, (3000, 3)), rng.normal(0.0, 0.3, (3000, 3))])
+    probe, raw = _probe(0.05, noise)
+    assert np.median(np.abs(raw[500:])) > 0.3
+    assert np.median(np.abs(probe[500:])) < 0.06
+
+
+def test_probe_load_keeps_a_slow_contact_load():
+    # A 1 Hz lateral load of 2.5 N (a blocked dither) passes a 50 ms filter at ~95%.
+    t = np.arange(3000) * 1e-3
+    w = np.zeros((3000, 6))
+    w[:, 3] = 2.5 * np.cos(2 * np.pi * t)
+    w[:, 4] = 2.5 * np.sin(2 * np.pi * t)
+    probe, raw = _probe(0.05, w)
+    assert np.median(probe[1000:]) == pytest.approx(np.median(raw[1000:]), rel=0.06)
