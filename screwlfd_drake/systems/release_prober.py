@@ -71,8 +71,9 @@ class ReleaseProber(LeafSystem):
     - median_load
     @endsystem
 
-    - load: the scalar load L (ProgressAdmittance's `load` output, which
-      weighs the wrench about the active primitive's axis).
+    - load: the scalar load L (in the controller ProgressAdmittance's
+      `probe_load`: L of the low-passed wrench about the active primitive's
+      axis, decisions E14).
     - axis_E: 6-vector [s_E, q_E]; the dither is orthogonal to s_E.
     - X_WE_nominal: RigidTransform, the pose to dither about.
     - primitive_epoch: each change restarts the schedule and clears released.
