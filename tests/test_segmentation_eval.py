@@ -2,6 +2,7 @@
 
 import csv
 import io
+import shutil
 
 import numpy as np
 import pytest
@@ -88,9 +89,22 @@ def test_plot_is_a_png(two_demos):
     assert f.getvalue()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_missing_bundled_demo_is_a_user_error():
-    with pytest.raises(UserError, match="peg_99.npz"):
-        ev.load_task_demo("peg", 99)
+def test_an_unbundled_seed_is_the_teachers_cached_recording(tmp_path, monkeypatch):
+    from screwlfd_drake.teacher.cache import bundled_path, cached_path
+
+    monkeypatch.setenv("SCREWLFD_CACHE_DIR", str(tmp_path))
+    path = cached_path("peg", 99)
+    path.parent.mkdir(parents=True)
+    shutil.copy(bundled_path("peg", 1), path)
+    demo = ev.load_task_demo("peg", 99)
+    assert demo.num_samples == ev.load_task_demo("peg", 1).num_samples
+    score = ev.score_demo(ev.method_function("ours"), demo, "ours", "peg", 99)
+    assert "seeds 99 recorded by the simulated teacher" in ev.markdown_report([score])
+
+
+def test_a_negative_seed_is_a_user_error():
+    with pytest.raises(UserError, match="seed must be >= 0"):
+        ev.load_task_demo("peg", -1)
 
 
 def test_synthetic_task_has_ground_truth():

@@ -9,8 +9,10 @@ mean +- std (population std) per method over all demonstrations, and per
 task. For the screw task each grasped rotation is segmented on its own
 before stitching, as `segment_demonstration` does for every method.
 
-Demonstrations: `data/{task}_{seed}.npz` for the tasks peg, lock, battery,
-screw; the task `synthetic` is `learning.synthetic.random_demonstration(seed)`
+Demonstrations: teacher seed `seed` of the tasks peg, lock, battery, screw,
+the bundled `data/{task}_{seed}.npz` where shipped, else the simulated
+teacher's recording (teacher/cache.py: recorded on first use, then cached,
+so held-out seeds are scored as the bundled ones); the task `synthetic` is `learning.synthetic.random_demonstration(seed)`
 (used to choose the baselines' hyperparameters, never the bundled demos).
 """
 
@@ -22,7 +24,6 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.tasks import TASK_NAMES
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.learning.synthetic import random_demonstration
@@ -59,19 +60,15 @@ class DemoScore:
                 "vi": self.vi, "count_error": self.count_error}[column]
 
 
-def demo_path(task, seed):
-    return DATA_DIR / f"{task}_{seed}.npz"
-
-
 def load_task_demo(task, seed):
-    """The demonstration of `task` with `seed` (bundled file, or synthetic)."""
+    """The demonstration of `task` with `seed` (bundled, cached or recorded now; or synthetic)."""
     if task == SYNTHETIC:
 
         return random_demonstration(int(seed))[0]
 
-    path = demo_path(task, seed)
-    if not path.exists():
-        raise UserError(f"no bundled demonstration {path.name} (task {task!r}, seed {seed})")
+    from screwlfd_drake.teacher.cache import teacher_demonstration_path
+
+    path = teacher_demonstration_path(task, int(seed))
     return load_demonstration(path)
 
 
@@ -145,6 +142,32 @@ def _table(scores, task, methods):
     return lines
 
 
+def _provenance(scores):
+    """'; seeds 0-4 bundled, 20-24 recorded by teacher VERSION' (empty if synthetic only)."""
+    from screwlfd_drake.teacher.cache import is_bundled, teacher_version
+
+    real = _unique((s.task, s.seed) for s in scores if s.task != SYNTHETIC)
+    bundled = sorted({seed for task, seed in real if is_bundled(task, seed)})
+    recorded = sorted({seed for task, seed in real if not is_bundled(task, seed)})
+    parts = [f"seeds {_ranges(bundled)} bundled"] if bundled else []
+    if recorded:
+        parts.append(f"seeds {_ranges(recorded)} recorded by the simulated teacher "
+                     f"(version {teacher_version()})")
+    return "; " + ", ".join(parts) if parts else ""
+
+
+def _ranges(seeds):
+    """[0, 1, 2, 5] -> '0-2, 5'."""
+    out, start = [], None
+    for i, s in enumerate(seeds):
+        if start is None:
+            start = s
+        if i + 1 == len(seeds) or seeds[i + 1] != s + 1:
+            out.append(f"{start}" if start == s else f"{start}-{s}")
+            start = None
+    return ", ".join(out)
+
+
 def markdown_report(scores, command=""):
     """The paper-style table over all demonstrations, then one per task."""
     methods = _unique(s.method for s in scores)
@@ -153,7 +176,7 @@ def markdown_report(scores, command=""):
     out = ["# Segmentation performance", ""]
     if command:
         out += [f"Produced by `{command}`.", ""]
-    out += [f"{n_demos} demonstrations ({', '.join(tasks)}); mean ± std (population) per method. "
+    out += [f"{n_demos} demonstrations ({', '.join(tasks)}{_provenance(scores)}); mean ± std (population) per method. "
             "F1 at 0.2/0.5/0.8 s tolerance (higher is better), VI = variation of information "
             "in nats and Cnt. = |predicted - true segment count| (lower is better); best in bold.",
             "", "## All tasks", ""]

@@ -75,10 +75,6 @@ def check_segmentation_sweep(sweep, label):
     for i, seed in enumerate(sweep.seeds):
         if seed < 0:
             raise UserError(f"{label}: seeds[{i}]: must be >= 0, got {seed}")
-        for task in sweep.tasks:
-            if task != ev.SYNTHETIC and not ev.demo_path(task, seed).exists():
-                raise UserError(f"{label}: seeds[{i}]: no bundled demonstration "
-                                f"{ev.demo_path(task, seed).name}")
 
 
 def run_segmentation_sweep(sweep, out_dir, command, options=None):
