@@ -150,6 +150,12 @@ class SupervisorConfig:
     # segmentation merged away; but a run already at the end of travel at
     # contact then searches in vain.
     early_stall_fraction: float = 0.0
+    # Reverse: a primitive that stalls before the last one is pressed against
+    # a stop (the lock's plug at shut); before the next primitive it backs off
+    # along its own axis until that axial load is gone (UNLOAD, decisions
+    # E16), for at most unload_timeout_s.
+    unload_after_stall: bool = True
+    unload_timeout_s: float = 2.0
 
 
 @dataclass

@@ -15,6 +15,14 @@ class Flag(IntEnum):
     ON = 1
 
 
+class ProgressMode(IntEnum):
+    """ProgressAdmittance's `enable`: OFF and ON of a `Flag` are FROZEN and DRIVE."""
+
+    FROZEN = 0          # theta held
+    DRIVE = 1           # theta_dot = theta_dot_0 + v under the full load L
+    UNLOAD = 2          # theta_dot = v under the axial load alone: backs off until it is gone
+
+
 class SpiralStatus(IntEnum):
     """SpiralSearch's `status` output, read by the SkillSupervisor."""
 
@@ -36,6 +44,7 @@ class SkillMode(IntEnum):
     DONE = 9
     SAFE_HOLD = 10
     TIMEOUT = 11
+    UNLOAD = 12         # reverse: a stalled primitive backs off its axial load
 
 
 TERMINAL_MODES = (SkillMode.DONE, SkillMode.SAFE_HOLD, SkillMode.TIMEOUT)

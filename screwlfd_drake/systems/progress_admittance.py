@@ -7,10 +7,16 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import LoadWeights, ProgressAdmittanceConfig
-from screwlfd_drake.systems.modes import Flag
+from screwlfd_drake.systems.modes import Flag, ProgressMode
 from screwlfd_drake.wrench import scalar_load
 
 _ON, _OFF = float(Flag.ON), float(Flag.OFF)
+_FROZEN, _UNLOAD = float(ProgressMode.FROZEN), float(ProgressMode.UNLOAD)
+
+
+def _axial(weights):
+    """The weights of L's signed axial terms alone (UNLOAD's load)."""
+    return LoadWeights(kF_par=weights.kF_par, kT_par=weights.kT_par, kF_perp=0.0, kT_perp=0.0)
 
 
 def nominal_speed(primitive):
@@ -61,7 +67,12 @@ class ProgressAdmittance(LeafSystem):
     - primitive_index: which primitive of the constructor's list is active.
     - primitive_epoch: a counter; every change restarts progress from
       theta = 0 for the primitive then at primitive_index.
-    - enable: a `Flag`; ON integrates, OFF freezes theta (e.g. while regrasping).
+    - enable: a `ProgressMode` (a `Flag` reads as FROZEN / DRIVE): DRIVE
+      integrates, FROZEN freezes theta (e.g. while regrasping), UNLOAD
+      drops the nominal speed and the perpendicular terms of L, so a
+      primitive stalled against a stop backs off along its own axis until
+      the axial load it built is gone (SkillSupervisor's UNLOAD, decisions
+      E16); done then means |theta_dot| stayed below the stall speed.
     - theta, theta_dot: progress and its speed.
     - done: a `Flag`, ON once theta_dot has stayed below termination_speed_fraction of
       the nominal speed for termination_duration_s (latched until restart).
@@ -95,6 +106,7 @@ class ProgressAdmittance(LeafSystem):
             self._damping.append(damping)
             self._decay.append(math.exp(-period_s * damping / mass))
             self._weights.append(load_screw if primitive.kind == "screw" else load_translation)
+        self._axial_weights = [_axial(w) for w in self._weights]
         self._stall_fraction = config.termination_speed_fraction
         self._stall_ticks = max(1, round(config.termination_duration_s / period_s))
         self._probe_alpha = period_s / (probe_filter_s + period_s) if probe_filter_s > 0 else None
@@ -135,12 +147,15 @@ class ProgressAdmittance(LeafSystem):
                 state.set_value(self._wrench_filtered, self._wrench.Eval(context))
                 state.get_mutable_vector(self._probe_load).SetAtIndex(0, 0.0)
             return
-        if internal.epoch < 0 or self._enable.Eval(context)[0] != _ON:
+        mode = self._enable.Eval(context)[0]
+        if internal.epoch < 0 or mode == _FROZEN:
             return
+        unload = mode == _UNLOAD
         i = internal.index
         axis = self._axis.Eval(context)
         wrench = self._wrench.Eval(context)
-        load = scalar_load(wrench, axis[:3], axis[3:], self._weights[i])
+        load = scalar_load(wrench, axis[:3], axis[3:],
+                           self._axial_weights[i] if unload else self._weights[i])
         if self._probe_alpha is not None:
             filtered = context.get_discrete_state(self._wrench_filtered).get_value()
             filtered = filtered + self._probe_alpha * (wrench - filtered)
@@ -150,9 +165,10 @@ class ProgressAdmittance(LeafSystem):
         # Exact step of v' = -(B v + L) / M with L held over the tick.
         steady = -load / self._damping[i]
         v = steady + (internal.v - steady) * self._decay[i]
-        theta_dot = self._speed[i] + v
+        theta_dot = v if unload else self._speed[i] + v
         theta = context.get_discrete_state(self._theta).GetAtIndex(0) + theta_dot * self._dt
-        stall = internal.stall_ticks + 1 if theta_dot < self._stall_fraction * self._speed[i] else 0
+        slow = (abs(theta_dot) if unload else theta_dot) < self._stall_fraction * self._speed[i]
+        stall = internal.stall_ticks + 1 if slow else 0
         _Internal(v, stall, internal.epoch, i).write(state, self._internal)
         state.get_mutable_vector(self._theta).SetAtIndex(0, theta)
         state.get_mutable_vector(self._theta_dot).SetAtIndex(0, theta_dot)

@@ -8,8 +8,8 @@ from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import (
-    TERMINAL_MODES, AdmittanceMode, EarlyStallFallback, EndReason, Flag, PoseSource, SkillMode,
-    SpiralStatus)
+    TERMINAL_MODES, AdmittanceMode, EarlyStallFallback, EndReason, Flag, PoseSource, ProgressMode,
+    SkillMode, SpiralStatus)
 
 _ON = float(Flag.ON)
 _FOUND, _EXHAUSTED = float(SpiralStatus.FOUND), float(SpiralStatus.EXHAUSTED)
@@ -19,6 +19,7 @@ _SOURCE = {
     SkillMode.FREE_SPACE: PoseSource.DMP,
     SkillMode.SPIRAL_SEARCH: PoseSource.SPIRAL,
     SkillMode.PRIMITIVE: PoseSource.PRIMITIVE,
+    SkillMode.UNLOAD: PoseSource.PRIMITIVE,
     SkillMode.REGRASP_OPEN: PoseSource.PRIMITIVE,
     SkillMode.REGRASP_ROTATE: PoseSource.PRIMITIVE,
     SkillMode.REGRASP_CLOSE: PoseSource.PRIMITIVE,
@@ -29,6 +30,7 @@ _SOURCE = {
     SkillMode.TIMEOUT: PoseSource.HOLD,
 }
 _HAND_OPEN = (SkillMode.REGRASP_OPEN, SkillMode.REGRASP_ROTATE)
+_EPOCH_MODES = (SkillMode.PRIMITIVE, SkillMode.UNLOAD)   # entering one starts an epoch
 
 
 class Phase(NamedTuple):
@@ -90,7 +92,7 @@ class SkillSupervisor(LeafSystem):
     Outputs: `mode` a SkillMode, `pose_source` a PoseSource for the
     PoseSelector, the active primitive's index and epoch (bumped at every
     primitive start: progress restarts, the generator latches its start
-    pose), `Flag` enables for the progress admittance, release prober,
+    pose), progress_enable a ProgressMode, `Flag` enables for the release prober,
     spiral search and DMP, `admittance_mode` an AdmittanceMode, the regrasp
     rewind angle, `hand.command` (1 close, 0 open) and `end_reason` an
     EndReason (NONE while running).
@@ -99,7 +101,10 @@ class SkillSupervisor(LeafSystem):
     skill needs alignment, else straight on -> PRIMITIVE k for k = 0..N-1,
     each until progress stalls -> DONE. Reverse: START -> PRIMITIVE k (the
     reversed primitives), each until released or stalled -> RELEASED after
-    the last -> REVERSE_DMP -> DONE. With regrasp enabled, a primitive whose
+    the last -> REVERSE_DMP -> DONE; with `unload_after_stall`, a primitive
+    before the last that stalls goes UNLOAD first (a new epoch of the same
+    primitive; progress_enable UNLOAD: it backs off its axial load) until
+    progress settles or unload_timeout_s, then on to the next. With regrasp enabled, a primitive whose
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
     (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
     primitive again from the new pose. From any mode: SAFE_HOLD on abort,
@@ -149,7 +154,9 @@ class SkillSupervisor(LeafSystem):
             "pose_source": lambda ph: ph.source,
             "primitive_index": lambda ph: ph.index,
             "primitive_epoch": lambda ph: ph.epoch,
-            "progress_enable": lambda ph: ph.mode == SkillMode.PRIMITIVE,
+            "progress_enable": lambda ph: (
+                ProgressMode.DRIVE if ph.mode == SkillMode.PRIMITIVE
+                else ProgressMode.UNLOAD if ph.mode == SkillMode.UNLOAD else ProgressMode.FROZEN),
             "probe_enable": lambda ph: ph.mode == SkillMode.PRIMITIVE and not self._forward,
             "spiral_enable": lambda ph: ph.mode == SkillMode.SPIRAL_SEARCH,
             "dmp_enable": lambda ph: ph.mode in (SkillMode.FREE_SPACE, SkillMode.REVERSE_DMP),
@@ -194,8 +201,8 @@ class SkillSupervisor(LeafSystem):
             state.get_mutable_discrete_state(index).SetAtIndex(0, float(field(new)))
 
     def _enter(self, ph, t, mode, reason=EndReason.NONE, index=None):
-        """The handover Phase into `mode`; entering PRIMITIVE starts a new epoch."""
-        primitive = mode == SkillMode.PRIMITIVE
+        """The handover Phase into `mode`; entering PRIMITIVE or UNLOAD starts a new epoch."""
+        primitive = mode in _EPOCH_MODES
         keeps_rewind = mode in TERMINAL_MODES or mode == SkillMode.REGRASP_CLOSE
         index = ph.index if index is None else index
         return Phase(mode=mode, epoch=ph.epoch + primitive, index=index,
@@ -203,7 +210,7 @@ class SkillSupervisor(LeafSystem):
                      rewind=ph.rewind, pending_rewind=ph.rewind if keeps_rewind else 0.0,
                      end_reason=reason, searched=ph.searched or mode == SkillMode.SPIRAL_SEARCH,
                      restart=primitive and (ph.mode == SkillMode.SPIRAL_SEARCH
-                                            or ph.mode == SkillMode.PRIMITIVE and index != ph.index))
+                                            or ph.mode in _EPOCH_MODES and index != ph.index))
 
     def _next(self, ph, context, t):
         """The next Phase, or None to stay."""
@@ -227,6 +234,10 @@ class SkillSupervisor(LeafSystem):
             return None
         if mode == SkillMode.PRIMITIVE:
             return self._primitive(ph, context, t)
+        if mode == SkillMode.UNLOAD:
+            if self._on(context, "progress_done") or elapsed >= self._config.unload_timeout_s:
+                return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
+            return None
         rg = self._regrasp
         if mode == SkillMode.REGRASP_OPEN and elapsed >= rg.open_duration_s:
             return self._enter(ph, t, SkillMode.REGRASP_ROTATE)
@@ -278,6 +289,8 @@ class SkillSupervisor(LeafSystem):
                 if self._fallback == EarlyStallFallback.APPROACH:
                     return self._enter(ph, t, SkillMode.PRIMITIVE, index=self._n)
             if not last:
+                if not self._forward and self._config.unload_after_stall:
+                    return self._enter(ph, t, SkillMode.UNLOAD)
                 return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
             reason = EndReason.COMPLETED if self._forward else EndReason.STALLED
             return self._enter(ph, t, SkillMode.DONE, reason)

@@ -144,3 +144,37 @@ def test_probe_load_keeps_a_slow_contact_load():
     w[:, 4] = 2.5 * np.sin(2 * np.pi * t)
     probe, raw = _probe(0.05, w)
     assert np.median(probe[1000:]) == pytest.approx(np.median(raw[1000:]), rel=0.06)
+
+
+def _unload_system(weights, force_of_theta):
+    """ProgressAdmittance in UNLOAD against a spring along z: F_z = force_of_theta(theta)."""
+    system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig())
+    simulator, context = simulator_for(system)
+    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
+                    ("primitive_epoch", [1]), ("enable", [2])):
+        system.GetInputPort(name).FixValue(context, v)
+    port = system.GetInputPort("wrench_E")
+    theta = 0.0
+    for _ in range(3000):
+        port.FixValue(context, wrench((0, 0, 0), force_of_theta(theta)))
+        advance_ticks(simulator, 1)
+        theta = value(system, context, "theta")
+    return system, context
+
+
+def test_unload_backs_off_until_the_axial_load_is_gone_then_is_done():
+    # Pressed 2 mm into a 5 kN/m stop (F_z = -10 N pushing back): UNLOAD moves
+    # theta backwards until the spring is relaxed, at no more than nominal speed.
+    def stop(theta):
+        return (0.0, 0.0, -5000.0 * max(0.0, 0.002 + theta))
+    system, context = _unload_system(WEIGHTS, stop)
+    assert value(system, context, "theta") == pytest.approx(-0.002, abs=2e-5)
+    assert value(system, context, "done") == 1.0
+
+
+def test_unload_ignores_the_perpendicular_terms():
+    # A lateral 5 N (kF_perp 1) would drive DRIVE back forever; UNLOAD stays put.
+    weights = LoadWeights(kF_par=1.0, kT_par=5.0, kF_perp=1.0, kT_perp=1.0)
+    system, context = _unload_system(weights, lambda theta: (5.0, 0.0, 0.0))
+    assert value(system, context, "theta") == 0.0
+    assert value(system, context, "done") == 1.0

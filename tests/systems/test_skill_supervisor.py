@@ -4,7 +4,8 @@ import pytest
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import (
-    AdmittanceMode, EarlyStallFallback, EndReason, PoseSource, SkillMode, SpiralStatus)
+    AdmittanceMode, EarlyStallFallback, EndReason, PoseSource, ProgressMode, SkillMode,
+    SpiralStatus)
 from screwlfd_drake.systems.skill_supervisor import SkillSupervisor
 from tests.systems.helpers import advance_ticks, simulator_for, value
 
@@ -119,7 +120,7 @@ def test_reverse_sequence_release_then_reverse_dmp():
 
 
 def test_reverse_stall_on_an_early_primitive_moves_on_and_on_the_last_fails():
-    h = Harness("reverse", n=2)
+    h = Harness("reverse", n=2, config=SupervisorConfig(unload_after_stall=False))
     h.tick(3)
     h.pulse("progress_done")
     assert h.out("primitive_index") == 1
@@ -127,6 +128,45 @@ def test_reverse_stall_on_an_early_primitive_moves_on_and_on_the_last_fails():
     h.pulse("progress_done")
     assert h.mode() == SkillMode.DONE
     assert h.out("end_reason") == EndReason.STALLED
+
+
+def test_reverse_stall_on_an_early_primitive_unloads_it_first():
+    h = Harness("reverse", n=2)
+    h.tick(3)
+    epoch = h.out("primitive_epoch")
+    h.pulse("progress_done")
+    # The same primitive in a new epoch, progress backing off, no probing.
+    assert h.mode() == SkillMode.UNLOAD
+    assert (h.out("primitive_index"), h.out("primitive_epoch")) == (0, epoch + 1)
+    assert h.out("progress_enable") == ProgressMode.UNLOAD
+    assert h.out("probe_enable") == 0.0
+    assert h.out("admittance_mode") == AdmittanceMode.ACTIVE   # the same primitive: no reset
+    h.tick(3)
+    assert h.out("pose_source") == PoseSource.PRIMITIVE
+    h.pulse("progress_done")                # unloaded: on to the next, from the measured pose
+    assert h.mode() == SkillMode.PRIMITIVE
+    assert h.out("primitive_index") == 1 and h.out("progress_enable") == ProgressMode.DRIVE
+    assert h.out("admittance_mode") == AdmittanceMode.RESET
+    h.tick(3)
+    h.pulse("progress_done")                # the last one stalled: no unload, it failed
+    assert h.mode() == SkillMode.DONE
+    assert h.out("end_reason") == EndReason.STALLED
+
+
+def test_unload_goes_on_after_its_timeout():
+    h = Harness("reverse", n=2, config=SupervisorConfig(unload_timeout_s=0.01))
+    h.tick(3)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.UNLOAD
+    h.tick(12)
+    assert h.mode() == SkillMode.PRIMITIVE and h.out("primitive_index") == 1
+
+
+def test_a_forward_stall_never_unloads():
+    h = Harness("forward", n=2, free_space=False)
+    h.tick(3)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.PRIMITIVE and h.out("primitive_index") == 1
 
 
 @pytest.mark.parametrize("start_mode_ticks", [1, 60])
