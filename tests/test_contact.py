@@ -94,8 +94,22 @@ def test_give_and_tremor_after_a_fast_approach_count_as_stopped():
     p[500:, 0] = np.minimum(p[500:, 0], 0.0003)
     a = alignment_check(t, p, R, f, 500)
     assert a.needs_alignment and a.cosine == 1.0
-    # The same sideways motion after a slow approach (0.4 mm) is a change of direction.
+    # After a slow approach (0.4 mm) it is still the hand's give, not a
+    # direction: under 1 mm in the window (the teachers' 0.04-0.7 mm).
     t, p, R, f = straight_line(500, 300, [1, 0, 0], speed=0.004)
     p[500:, 0] = np.minimum(p[500:, 0], 0.0003)
     a = alignment_check(t, p, R, f, 500)
+    assert a.needs_alignment and a.cosine == 1.0
+    # A 1.5 mm slide sideways in the window is a change of direction.
+    t, p, R, f = straight_line(500, 300, [1, 0, 0], speed=0.004)
+    p[500:, 0] = np.minimum(0.015 * (t[500:] - t[499]), 0.0015)
+    a = alignment_check(t, p, R, f, 500)
     assert not a.needs_alignment and abs(a.cosine) < 0.1
+
+
+def test_an_oblique_push_back_on_a_rim_edge_blocks_the_approach():
+    # Stopped; the force at onset 63 deg off head-on (the peg teacher's seed 2).
+    t, p, R, f = straight_line(500, 300, [0, 0, 0])
+    f[500:] = [2.26, 0.0, 1.14]          # |f| 2.53 N, 1.14 N against the approach
+    a = alignment_check(t, p, R, f, 500)
+    assert a.needs_alignment and a.cosine == 1.0

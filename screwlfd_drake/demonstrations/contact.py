@@ -29,6 +29,7 @@ from screwlfd_drake.errors import UserError
 
 FORCE_THRESHOLD_N = 2.5
 STOPPED_FRACTION = 0.25   # after-window motion below this share of the approach's: stopped
+OPPOSING_COSINE = 0.25    # cos 75 deg: a force this close to head-on blocks the approach
 
 
 def _force_norm(force_E):
@@ -81,13 +82,17 @@ def _window_direction(p, a, b):
 
 
 def alignment_check(t, p_WE, R_WE, force_E, onset, window_s=0.1, cos_threshold=0.9,
-                    min_motion_m=2e-4, threshold_n=None):
+                    min_motion_m=2e-4, threshold_n=None, min_motion_after_m=1e-3):
     """Compare short-window motion directions before and after the onset.
 
     The window before is [onset - window, onset]; the one after is
-    [onset, onset + window]. If the EE barely moves after the onset its
-    direction is undefined and the cosine is reported as 1 when the force
-    at onset points against the approach (the motion is blocked), else 0.
+    [onset, onset + window]. If the EE moves less than min_motion_after_m
+    (or a quarter of the approach's motion) after the onset, its direction
+    is the hand's tremor and give, not the motion's, and the cosine is
+    reported as 1 when the force at onset points against the approach (the
+    motion is blocked), else 0. (At 0.2 mm, the tremor's direction decided:
+    5 of the 10 peg teacher demonstrations 0-4 and 20-24 came out
+    unflagged, decisions L10.)
     needs_alignment is cosine >= cos_threshold (see the module docstring
     for why the force is not required again here).
     """
@@ -102,13 +107,15 @@ def alignment_check(t, p_WE, R_WE, force_E, onset, window_s=0.1, cos_threshold=0
     d_after, n_after = _window_direction(p, onset, onset + w)
     # Stopped relative to the approach: at a rim the remaining motion is the
     # hand's give and tremor, whose direction says nothing.
-    if n_after >= max(min_motion_m, STOPPED_FRACTION * n_before):
+    if n_after >= max(min_motion_m, min_motion_after_m, STOPPED_FRACTION * n_before):
         cosine = float(d_before @ d_after)
     else:
-        # Blocked outright: motion stops while the force opposes the approach.
+        # Blocked outright: motion stops while the force opposes the approach,
+        # within 75 deg of head-on (a touch on a chamfer or a rim's edge
+        # pushes back obliquely: the peg teacher's seed 2 at 63 deg).
         R0 = np.asarray(R_WE[onset])
         f_W = R0 @ np.asarray(force_E[onset], dtype=float)
-        cosine = 1.0 if f_W @ d_before < -0.5 * threshold_n else 0.0
+        cosine = 1.0 if -(f_W @ d_before) >= OPPOSING_COSINE * np.linalg.norm(f_W) else 0.0
     axis_E = np.asarray(R_WE[onset]).T @ d_before
     return Alignment(needs_alignment=bool(cosine >= cos_threshold),
                      cosine=cosine, approach_axis_W=d_before, approach_axis_E=axis_E)

@@ -110,17 +110,26 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                      ScrewFitConfig().direction_resolution_rad,
                  # Rows before it read the raw load (0); today's default differs,
                  # so those rows run again (docs/decisions.md E14).
-                 ("controller", "probing", "wrench_filter_s"): 0.0}
+                 ("controller", "probing", "wrench_filter_s"): 0.0,
+                 # Rows before it read the tremor's direction as the motion's (L10).
+                 ("learning", "alignment_min_motion_after_m"): 0.0,
+                 # Rows before it went on after a stall at once (E16); a forward
+                 # skill never unloads, so its key never holds these.
+                 ("controller", "supervisor", "unload_after_stall"): False,
+                 ("controller", "supervisor", "unload_timeout_s"): 2.0}
+_REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
+                 ("controller", "supervisor", "unload_timeout_s"))
 
 
 def key_dict(experiment: dict):
     """The experiment dict that goes into a row's key (see _ADDED_FIELDS)."""
     out = copy.deepcopy(experiment)
+    forward = out.get("direction") == "forward"
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:
             parent = parent.get(name, {})
-        if parent.get(path[-1], value) == value:
+        if parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY:
             parent.pop(path[-1], None)
     return out
 

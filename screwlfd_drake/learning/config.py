@@ -86,6 +86,9 @@ class LearningConfig:
     sample_rate_hz: float = 1000.0           # control.timestep_s: demos are resampled to it
     alignment_window_s: float = 0.1          # ours: short windows before/after onset
     alignment_cos_threshold: float = 0.9     # ours (the segmentation's tau)
+    # ours: motion after the onset shorter than this is the hand's tremor and
+    # give, not a direction (the teachers' move 0.04-0.7 mm in the window).
+    alignment_min_motion_after_m: float = 1e-3
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     screw_fit: ScrewFitConfig = field(default_factory=ScrewFitConfig)

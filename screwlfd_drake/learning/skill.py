@@ -233,7 +233,8 @@ def learn(demo, config=None, return_trace=False, source=None):
     Rs, ps = smooth_pieces(R, p, rate, cuts, cfg.smoothing)
     lap("smoothing")
     align = alignment_check(demo.t, ps, Rs, demo.force_E, onset, cfg.alignment_window_s,
-                            cfg.alignment_cos_threshold, threshold_n=cfg.contact_force_threshold_n)
+                            cfg.alignment_cos_threshold, threshold_n=cfg.contact_force_threshold_n,
+                            min_motion_after_m=cfg.alignment_min_motion_after_m)
     lap("contact")
     quat_s = geometry.quaternion_sign_continuity(geometry.rotation_to_quaternion(Rs))
     fwd = rev = None
