@@ -65,6 +65,16 @@ class ProgressAdmittanceConfig:
     mass_to_damping: float = 0.05
     termination_speed_fraction: float = 0.10
     termination_duration_s: float = 0.3
+    # Ours: progress has also stalled when theta advanced less than
+    # window_stall_speed_fraction x nominal speed x window_stall_s over the
+    # last window_stall_s (checked every 10 ms; 0 s: off). At a hard stop the
+    # admittance can bounce instead of settling (the screw's stop at 0.55 m
+    # reach: theta_dot between -40 % and +44 % of nominal every 58 ms, net
+    # progress ~1 %), and the per-tick rule above never holds for 0.3 s
+    # (docs/decisions.md E16). 5 % stays below the ~10 % mean of a bounce that
+    # is still dying out, which the per-tick rule ends as before.
+    window_stall_s: float = 1.0
+    window_stall_speed_fraction: float = 0.05
 
 
 @dataclass

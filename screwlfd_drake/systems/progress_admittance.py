@@ -11,6 +11,8 @@ from screwlfd_drake.systems.modes import Flag
 from screwlfd_drake.wrench import scalar_load
 
 _ON, _OFF = float(Flag.ON), float(Flag.OFF)
+# How often the window stall rule samples theta.
+_CHECKPOINT_S = 0.01
 
 
 def nominal_speed(primitive):
@@ -64,7 +66,10 @@ class ProgressAdmittance(LeafSystem):
     - enable: a `Flag`; ON integrates, OFF freezes theta (e.g. while regrasping).
     - theta, theta_dot: progress and its speed.
     - done: a `Flag`, ON once theta_dot has stayed below termination_speed_fraction of
-      the nominal speed for termination_duration_s (latched until restart).
+      the nominal speed for termination_duration_s, or once theta has advanced
+      less than window_stall_speed_fraction x nominal x window_stall_s over the
+      last window_stall_s of enabled ticks (sampled every 10 ms; a bounce at
+      a hard stop keeps resetting the first rule); latched until restart.
     - load: the scalar load L of the last tick (see `wrench.scalar_load`).
     - probe_load: L of the wrench low-passed with time constant
       probe_filter_s (first order, restarted at the current wrench on every
@@ -98,6 +103,12 @@ class ProgressAdmittance(LeafSystem):
         self._stall_fraction = config.termination_speed_fraction
         self._stall_ticks = max(1, round(config.termination_duration_s / period_s))
         self._probe_alpha = period_s / (probe_filter_s + period_s) if probe_filter_s > 0 else None
+        # The window rule: theta at every checkpoint of the last window_stall_s.
+        self._checkpoint_ticks = max(1, round(_CHECKPOINT_S / period_s))
+        self._window_slots = round(config.window_stall_s / (self._checkpoint_ticks * period_s))
+        self._window_advance = [config.window_stall_speed_fraction * speed
+                                * self._window_slots * self._checkpoint_ticks * period_s
+                                for speed in self._speed]
 
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._axis = self.DeclareVectorInputPort("axis_E", 6)
@@ -119,6 +130,9 @@ class ProgressAdmittance(LeafSystem):
             self._wrench_filtered = self.DeclareDiscreteState(6)
             self._probe_load = self.DeclareDiscreteState(1)
             self.DeclareStateOutputPort("probe_load", self._probe_load)
+        if self._window_slots > 0:
+            # [enabled ticks since the epoch, theta at checkpoints (ring)]
+            self._window = self.DeclareDiscreteState(1 + self._window_slots)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
@@ -134,6 +148,8 @@ class ProgressAdmittance(LeafSystem):
             if self._probe_alpha is not None:
                 state.set_value(self._wrench_filtered, self._wrench.Eval(context))
                 state.get_mutable_vector(self._probe_load).SetAtIndex(0, 0.0)
+            if self._window_slots > 0:
+                state.set_value(self._window, np.zeros(1 + self._window_slots))
             return
         if internal.epoch < 0 or self._enable.Eval(context)[0] != _ON:
             return
@@ -157,5 +173,23 @@ class ProgressAdmittance(LeafSystem):
         state.get_mutable_vector(self._theta).SetAtIndex(0, theta)
         state.get_mutable_vector(self._theta_dot).SetAtIndex(0, theta_dot)
         state.get_mutable_vector(self._load).SetAtIndex(0, load)
-        if stall >= self._stall_ticks:
+        if stall >= self._stall_ticks or self._window_stalled(context, state, i, theta):
             state.get_mutable_vector(self._done).SetAtIndex(0, _ON)
+
+    def _window_stalled(self, context, state, i, theta):
+        """Counts the tick; at a checkpoint, whether theta advanced less than
+        the window's bound since the checkpoint one window ago (the epoch's
+        start, theta 0, for the first), and stores theta in that slot."""
+        if self._window_slots == 0:
+            return False
+        ticks = context.get_discrete_state(self._window).GetAtIndex(0) + 1
+        window = state.get_mutable_vector(self._window)
+        window.SetAtIndex(0, ticks)
+        checkpoint, rest = divmod(int(ticks), self._checkpoint_ticks)
+        if rest:
+            return False
+        slot = 1 + checkpoint % self._window_slots
+        stalled = (checkpoint >= self._window_slots
+                   and theta - window.GetAtIndex(slot) < self._window_advance[i])
+        window.SetAtIndex(slot, theta)
+        return stalled

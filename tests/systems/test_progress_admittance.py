@@ -144,3 +144,68 @@ def test_probe_load_keeps_a_slow_contact_load():
     w[:, 4] = 2.5 * np.sin(2 * np.pi * t)
     probe, raw = _probe(0.05, w)
     assert np.median(probe[1000:]) == pytest.approx(np.median(raw[1000:]), rel=0.06)
+
+
+def _bounce(config, mean_force_z, seconds=3.0, half_period_ticks=29, swing_N=20.0):
+    """A load alternating every half_period_ticks between mean +- swing (a bounce
+    at a stop, decisions E16); returns the first tick done is ON (None), and
+    theta_dot per tick."""
+    system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, config)
+    simulator, context = simulator_for(system)
+    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
+                    ("primitive_epoch", [1]), ("enable", [1])):
+        system.GetInputPort(name).FixValue(context, v)
+    port = system.GetInputPort("wrench_E")
+    port.FixValue(context, wrench())
+    advance_ticks(simulator, 1)
+    done_at, speeds = None, []
+    for tick in range(round(seconds * 1000)):
+        sign = 1.0 if (tick // half_period_ticks) % 2 == 0 else -1.0
+        port.FixValue(context, wrench(force=(0, 0, mean_force_z - sign * swing_N)))
+        advance_ticks(simulator, 1)
+        speeds.append(value(system, context, "theta_dot"))
+        if done_at is None and value(system, context, "done") == 1.0:
+            done_at = tick + 1
+    return done_at, np.array(speeds)
+
+
+def test_a_bounce_without_net_progress_is_a_stall_after_one_window():
+    # The mean load 10 (= B theta_dot_0) stops progress on average, the swing
+    # drives theta_dot above 10 % of nominal in every 58 ms: the per-tick rule
+    # never holds 0.3 s; the window rule ends it once a second has been seen.
+    off, speeds = _bounce(ProgressAdmittanceConfig(window_stall_s=0.0), -10.0)
+    assert off is None
+    assert all(np.max(speeds[k:k + 300]) > 0.1 * 0.005 for k in range(0, len(speeds) - 300, 50))
+    on, _ = _bounce(ProgressAdmittanceConfig(), -10.0)
+    assert on is not None and 1000 <= on <= 1100
+
+
+def test_a_bounce_with_net_progress_above_the_window_fraction_goes_on():
+    # Mean load 9: theta advances at about 10 % of nominal on average (above
+    # window_stall_speed_fraction 5 %), so neither rule ends the primitive.
+    done_at, speeds = _bounce(ProgressAdmittanceConfig(), -9.0)
+    assert done_at is None
+    assert np.mean(speeds[500:]) == pytest.approx(0.1 * 0.005, rel=0.1)
+
+
+def test_the_window_restarts_with_the_epoch_and_skips_disabled_ticks():
+    config = ProgressAdmittanceConfig(termination_duration_s=100.0)  # the window rule alone
+    system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, config)
+    simulator, context = simulator_for(system)
+    fix = {name: system.GetInputPort(name) for name in
+           ("wrench_E", "axis_E", "primitive_index", "primitive_epoch", "enable")}
+    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
+                    ("primitive_epoch", [1]), ("enable", [1])):
+        fix[name].FixValue(context, v)
+    fix["wrench_E"].FixValue(context, wrench(force=(0, 0, -200.0)))  # theta_dot < 0 at once
+    advance_ticks(simulator, 1)
+    advance_ticks(simulator, 600)
+    fix["primitive_epoch"].FixValue(context, [2])      # a restart after 0.6 s
+    advance_ticks(simulator, 1)
+    fix["enable"].FixValue(context, [0])               # 2 s disabled: no window time
+    advance_ticks(simulator, 2000)
+    fix["enable"].FixValue(context, [1])
+    advance_ticks(simulator, 990)
+    assert value(system, context, "done") == 0.0
+    advance_ticks(simulator, 20)
+    assert value(system, context, "done") == 1.0
