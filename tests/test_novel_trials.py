@@ -11,17 +11,14 @@ import pytest
 from screwlfd_drake.trial.run import run_trial
 from tests.trial_helpers import check, experiment
 
-# Measured at seed 1 (2.02 threads): both screws turn 2.03 turns to the stop
-# in 75 s, then time out at 200 s.
-STOP_CHATTER = ("at the tightening stop progress never stalls: theta and tz chatter "
-                "(0 / -1.3 Nm every 10 ms) until the timeout; the place (0.55, 0.10) does it: "
-                "the M8 task there times out too, at (0.5, 0.10) both screws stall as the M8 does")
 CASES = [
     ("novel_peg", "forward", None),
     ("novel_battery", "forward", None),
     ("novel_lock", "forward", None),
-    ("novel_screw", "forward", STOP_CHATTER),
-    ("novel_screw_pitch", "forward", STOP_CHATTER),
+    # At (0.55, 0.10) the admittance bounces at the stop; the window stall
+    # rule ends it (decisions E16): completed in 77.5 s and 78.3 s.
+    ("novel_screw", "forward", None),
+    ("novel_screw_pitch", "forward", None),
 ]
 
 
@@ -53,11 +50,11 @@ def _near_the_stop(name, xy):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name, xy", [
-    ("novel_screw", (0.5, 0.10)), ("novel_screw_pitch", (0.5, 0.10)),
-    pytest.param("screw", (0.55, 0.10), marks=pytest.mark.xfail(strict=True, reason=STOP_CHATTER))])
+    ("novel_screw", (0.5, 0.10)), ("novel_screw_pitch", (0.5, 0.10)), ("screw", (0.55, 0.10))])
 def test_screw_stalls_at_its_stop_by_the_place_not_the_size(name, xy, monkeypatch):
     """Started 0.15 turns from the stop (as tests/test_trials_screw.py): the
-    M10 and M6 stall at (0.5, 0.10) in 4.5 s; the M8 itself does not at 0.55 m."""
+    M10 and M6 stall at (0.5, 0.10) in 4.5 s; at 0.55 m the M8's progress
+    bounces at the stop and the window stall rule ends it (4.93 s)."""
     from screwlfd_drake.trial import diagram
     monkeypatch.setattr(diagram, "make_task", lambda _: _near_the_stop(name, xy))
     e = experiment(name, "forward")

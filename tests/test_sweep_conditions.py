@@ -39,9 +39,10 @@ def _load(tmp_path, text):
 
 
 def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatch):
-    # report/paper_tables ran before controller.probing.wrench_filter_s existed
-    # (the release test read the raw load, = 0): at that value every row keeps
-    # its key; at today's default (0.05 s) a rerun runs them again.
+    # report/paper_tables ran before controller.probing.wrench_filter_s and
+    # controller.progress.window_stall_s existed (the release test read the
+    # raw load, = 0; no window stall rule, = 0): at those values every row
+    # keeps its key; at today's defaults (0.05 s, 1 s) a rerun runs them again.
     rows = [json.loads(line) for line in
             (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
@@ -51,6 +52,7 @@ def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatc
     def as_run(task, direction):
         e = copy.deepcopy(original(task, direction))
         e.controller.probing.wrench_filter_s = 0.0
+        e.controller.progress.window_stall_s = 0.0
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)

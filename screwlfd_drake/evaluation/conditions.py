@@ -22,7 +22,8 @@ import math
 from dataclasses import dataclass, field
 
 from screwlfd_drake.config_io import check_tree, overlay
-from screwlfd_drake.controller.config import AdaptationConfig, ControllerConfig, EvidenceConfig
+from screwlfd_drake.controller.config import (AdaptationConfig, ControllerConfig, EvidenceConfig,
+                                              ProgressAdmittanceConfig)
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
@@ -110,7 +111,12 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                      ScrewFitConfig().direction_resolution_rad,
                  # Rows before it read the raw load (0); today's default differs,
                  # so those rows run again (docs/decisions.md E14).
-                 ("controller", "probing", "wrench_filter_s"): 0.0}
+                 ("controller", "probing", "wrench_filter_s"): 0.0,
+                 # Rows before it had no window stall rule (0 s: off); today's
+                 # default 1 s keys them again (docs/decisions.md E16).
+                 ("controller", "progress", "window_stall_s"): 0.0,
+                 ("controller", "progress", "window_stall_speed_fraction"):
+                     ProgressAdmittanceConfig().window_stall_speed_fraction}
 
 
 def key_dict(experiment: dict):
