@@ -22,7 +22,8 @@ import math
 from dataclasses import dataclass, field
 
 from screwlfd_drake.config_io import check_tree, overlay
-from screwlfd_drake.controller.config import AdaptationConfig, ControllerConfig, EvidenceConfig
+from screwlfd_drake.controller.config import (AdaptationConfig, ControllerConfig, EvidenceConfig,
+                                              ProgressAdmittanceConfig)
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
@@ -113,10 +114,15 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("controller", "probing", "wrench_filter_s"): 0.0,
                  # Rows before it read the tremor's direction as the motion's (L10).
                  ("learning", "alignment_min_motion_after_m"): 0.0,
-                 # Rows before it went on after a stall at once (E16); a forward
+                 # Rows before it went on after a stall at once (E17); a forward
                  # skill never unloads, so its key never holds these.
                  ("controller", "supervisor", "unload_after_stall"): False,
-                 ("controller", "supervisor", "unload_timeout_s"): 2.0}
+                 ("controller", "supervisor", "unload_timeout_s"): 2.0,
+                 # Rows before it had no window stall rule (0 s: off); today's
+                 # default 1 s keys them again (docs/decisions.md E16).
+                 ("controller", "progress", "window_stall_s"): 0.0,
+                 ("controller", "progress", "window_stall_speed_fraction"):
+                     ProgressAdmittanceConfig().window_stall_speed_fraction}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"))
 
