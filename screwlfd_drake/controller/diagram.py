@@ -185,8 +185,10 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     b.Connect(selected, admittance.GetInputPort("X_WE_desired"))
     if dmp is not None:
         approach = config.approach
+        reach = evidence.guarded_reach(primitives[0], approach_axis_E if forward else None,
+                                       approach)
         dmp_source = add("dmp", DmpSource(dmp, dt, approach_axis_E if forward else None,
-                                          approach.speed_m_s, approach.max_distance_m))
+                                          approach.speed_m_s, reach))
         b.Connect(selected, dmp_source.GetInputPort("X_WE_start"))
         wire(supervisor, "dmp_enable", dmp_source, "enable")
         wire(dmp_source, "X_WE_desired", selector, "X_WE_dmp")

@@ -19,6 +19,10 @@ primitive is trusted when its direction_uncertainty_rad
   axis the tool came in along); untrusted: NEXT when there is a next
   primitive (the demonstrated motion continues there), else APPROACH.
   APPROACH runs `approach_primitive`, then the next primitive or the end.
+- Guarded approach's reach (`guarded_reach`): the configured distance plus
+  the first primitive's travel along the approach, when it is a
+  translation: a target that is aligned lets the tool slide down its
+  insertion untouched, and contact comes only at its bottom (decisions E2).
 """
 
 import math
@@ -85,3 +89,14 @@ def approach_primitive(first, approach):
         return along_tool_axis(first)
     return _translation(TOOL_AXIS_E, approach.max_distance_m,
                         approach.max_distance_m / approach.speed_m_s)
+
+
+def guarded_reach(first, approach_axis_E, approach):
+    """How far the guarded approach goes on after the DMP (`GuardedApproachConfig`
+    max_distance_m, plus the first translation's travel along approach_axis_E)."""
+    reach = approach.max_distance_m
+    if first.kind == "translation" and approach_axis_E is not None:
+        s = np.asarray(first.s, float)
+        along = float(s @ np.asarray(approach_axis_E, float)) / np.linalg.norm(s)
+        reach += max(0.0, abs(float(first.theta_end)) * along)
+    return reach

@@ -156,3 +156,17 @@ def test_closed_loop_a_blocked_certain_slide_falls_back_to_the_tool_axis():
         ends[fraction] = run.measured()
     assert ends[0.0][2] > -0.0025        # without the rule: stalled where it was
     assert ends[0.2][2] < -0.0095        # the fallback went down the tool's axis to the floor
+
+
+def test_the_guarded_approach_reaches_past_the_first_insertion():
+    from screwlfd_drake.controller.config import GuardedApproachConfig
+    from screwlfd_drake.controller.evidence import guarded_reach
+
+    approach = GuardedApproachConfig(max_distance_m=0.02)
+    insertion = Primitive("translation", np.array([0.0, 0.0, 2.0]), np.zeros(3), math.inf, 0.025, 3.0)
+    assert guarded_reach(insertion, [0, 0, 1], approach) == pytest.approx(0.045)
+    # Only the travel along the approach counts; a slide across it adds nothing.
+    slide = Primitive("translation", np.array([1.0, 0.0, 0.0]), np.zeros(3), math.inf, 0.03, 3.0)
+    assert guarded_reach(slide, [0, 0, 1], approach) == pytest.approx(0.02)
+    turn = Primitive("screw", (0, 0, 1), (0, 0, 0), 0.0, math.pi / 2, 3.0)
+    assert guarded_reach(turn, [0, 0, 1], approach) == 0.02
