@@ -16,7 +16,7 @@ def write(tmp_path, text):
     ("kind: segmentation\nmethods: []\n", "methods"),
     ("kind: segmentation\ntasks: [peg, juggling]\n", "tasks[1]"),
     ("kind: segmentation\nseeds: [0, two]\n", "seeds[1]"),
-    ("kind: segmentation\nseeds: [0, 99]\n", "seeds[1]"),
+    ("kind: segmentation\nseeds: [0, 0]\n", "seeds[1]"),
     ("kind: segmentation\nseeds: [-1]\n", "seeds[0]"),
     ("kind: segmentation\nmethod: [ours]\n", "method"),
     ("kind: juggling\n", "kind"),
@@ -52,7 +52,7 @@ def test_sweep_writes_table_csv_and_plot(tmp_path, capsys):
     captured = capsys.readouterr()
     assert "[4/4] kts" in captured.err  # progress, one line per segmentation
     md = (out / "segmentation.md").read_text()
-    assert "| ours |" in md and "| kts |" in md and "2 demonstrations (peg)" in md
+    assert "| ours |" in md and "| kts |" in md and "2 demonstrations (peg; seeds 0-1 bundled)" in md
     assert len((out / "segmentation.csv").read_text().splitlines()) == 1 + 4
     assert (out / "segmentation.png").read_bytes()[:4] == b"\x89PNG"
 

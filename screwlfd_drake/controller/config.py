@@ -160,10 +160,11 @@ class SupervisorConfig:
     # segmentation merged away; but a run already at the end of travel at
     # contact then searches in vain.
     early_stall_fraction: float = 0.0
-    # Reverse: a primitive that stalls before the last one is pressed against
-    # a stop (the lock's plug at shut); before the next primitive it backs off
-    # along its own axis until that axial load is gone (UNLOAD, decisions
-    # E17), for at most unload_timeout_s.
+    # Reverse: a rotation that stalls before the last primitive is wound
+    # against a stop (the key past the lock's shut plug); before the next
+    # primitive it backs off about its own axis until that load is gone
+    # (UNLOAD, decisions E17), for at most unload_timeout_s. A stalled
+    # translation keeps its load (the battery's plate, held compressed).
     unload_after_stall: bool = True
     unload_timeout_s: float = 2.0
 

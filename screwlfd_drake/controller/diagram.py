@@ -165,7 +165,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
             primitives = primitives + [evidence.approach_primitive(primitives[0], config.approach)]
     supervisor = add("supervisor", SkillSupervisor(
         direction, n_primitives, needs_alignment and forward, config.regrasp, config.supervisor, dt,
-        free_space=dmp is not None, early_stall_theta=early_stall, early_stall_fallback=fallback))
+        free_space=dmp is not None, early_stall_theta=early_stall, early_stall_fallback=fallback,
+        unload=[i for i, p in enumerate(primitives[:n_primitives]) if p.kind == "screw"]))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
     adapt = config.adaptation.enabled
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))

@@ -102,7 +102,8 @@ class SkillSupervisor(LeafSystem):
     each until progress stalls -> DONE. Reverse: START -> PRIMITIVE k (the
     reversed primitives), each until released or stalled -> RELEASED after
     the last -> REVERSE_DMP -> DONE; with `unload_after_stall`, a primitive
-    before the last that stalls goes UNLOAD first (a new epoch of the same
+    listed in `unload` (the controller lists the rotations) before the last
+    that stalls goes UNLOAD first (a new epoch of the same
     primitive; progress_enable UNLOAD: it backs off its axial load) until
     progress settles or unload_timeout_s, then on to the next. With regrasp enabled, a primitive whose
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
@@ -131,7 +132,7 @@ class SkillSupervisor(LeafSystem):
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
                  config=SupervisorConfig(), period_s=1e-3, free_space=True, early_stall_theta=None,
-                 early_stall_fallback=EarlyStallFallback.SPIRAL):
+                 early_stall_fallback=EarlyStallFallback.SPIRAL, unload=()):
         super().__init__()
         if direction not in ("forward", "reverse"):
             raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -143,6 +144,7 @@ class SkillSupervisor(LeafSystem):
         self._align = bool(needs_alignment)
         self._early_stall = None if early_stall_theta is None else float(early_stall_theta)
         self._fallback = EarlyStallFallback(early_stall_fallback)
+        self._unload = frozenset(int(i) for i in unload) if config.unload_after_stall else frozenset()
         self._regrasp = regrasp
         self._config = config
         self._inputs = {name: self.DeclareVectorInputPort(name, 1) for name in (
@@ -289,7 +291,7 @@ class SkillSupervisor(LeafSystem):
                 if self._fallback == EarlyStallFallback.APPROACH:
                     return self._enter(ph, t, SkillMode.PRIMITIVE, index=self._n)
             if not last:
-                if not self._forward and self._config.unload_after_stall:
+                if not self._forward and ph.index in self._unload:
                     return self._enter(ph, t, SkillMode.UNLOAD)
                 return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)
             reason = EndReason.COMPLETED if self._forward else EndReason.STALLED

@@ -16,10 +16,10 @@ FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_
 class Harness:
     def __init__(self, direction="forward", n=2, align=False, regrasp=RegraspConfig(),
                  config=SupervisorConfig(), free_space=True, early_stall_theta=None,
-                 fallback=EarlyStallFallback.SPIRAL):
+                 fallback=EarlyStallFallback.SPIRAL, unload=()):
         self.system = SkillSupervisor(direction, n, align, regrasp, config, free_space=free_space,
                                       early_stall_theta=early_stall_theta,
-                                      early_stall_fallback=fallback)
+                                      early_stall_fallback=fallback, unload=unload)
         self.simulator, self.context = simulator_for(self.system)
         for name in FLAGS:
             self.set(name, 0.0)
@@ -131,7 +131,7 @@ def test_reverse_stall_on_an_early_primitive_moves_on_and_on_the_last_fails():
 
 
 def test_reverse_stall_on_an_early_primitive_unloads_it_first():
-    h = Harness("reverse", n=2)
+    h = Harness("reverse", n=2, unload=[0])
     h.tick(3)
     epoch = h.out("primitive_epoch")
     h.pulse("progress_done")
@@ -153,8 +153,18 @@ def test_reverse_stall_on_an_early_primitive_unloads_it_first():
     assert h.out("end_reason") == EndReason.STALLED
 
 
+def test_a_stalled_primitive_not_listed_goes_on_at_once():
+    h = Harness("reverse", n=3, unload=[1])   # the controller lists the rotations
+    h.tick(3)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.PRIMITIVE and h.out("primitive_index") == 1
+    h.tick(3)
+    h.pulse("progress_done")
+    assert h.mode() == SkillMode.UNLOAD and h.out("primitive_index") == 1
+
+
 def test_unload_goes_on_after_its_timeout():
-    h = Harness("reverse", n=2, config=SupervisorConfig(unload_timeout_s=0.01))
+    h = Harness("reverse", n=2, config=SupervisorConfig(unload_timeout_s=0.01), unload=[0])
     h.tick(3)
     h.pulse("progress_done")
     assert h.mode() == SkillMode.UNLOAD
@@ -163,7 +173,7 @@ def test_unload_goes_on_after_its_timeout():
 
 
 def test_a_forward_stall_never_unloads():
-    h = Harness("forward", n=2, free_space=False)
+    h = Harness("forward", n=2, free_space=False, unload=[0])
     h.tick(3)
     h.pulse("progress_done")
     assert h.mode() == SkillMode.PRIMITIVE and h.out("primitive_index") == 1
