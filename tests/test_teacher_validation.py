@@ -19,7 +19,8 @@ class Hand:
     segment_phases, onset_starts_segment = [3], True
 
 
-def recording(push_from=1500, push_N=5.0, press_N=None, spike_N=0.0, boundaries=None):
+def recording(push_from=1500, push_N=5.0, press_N=None, spike_N=0.0, boundaries=None,
+              torque=None):
     n = 4000
     t = np.arange(n) * 1e-3
     phase = (t // 1.0).astype(float)
@@ -30,7 +31,7 @@ def recording(push_from=1500, push_N=5.0, press_N=None, spike_N=0.0, boundaries=
     force[3500, 2] -= spike_N
     onset, truth = ground_truth(Hand, np.linalg.norm(force, axis=1), phase)
     demo = Demonstration(t=t, p_WE=np.zeros((n, 3)), quat_WE=np.tile([1.0, 0, 0, 0], (n, 1)),
-                         force_E=force, torque_E=np.zeros((n, 3)),
+                         force_E=force, torque_E=np.zeros((n, 3)) if torque is None else torque,
                          boundaries=truth if boundaries is None else np.array(boundaries),
                          contact_onset=onset)
     return Recording(demo, phase, Hand, None, None, 1.0)
@@ -47,7 +48,7 @@ def test_a_human_recording_passes():
 
 
 @pytest.mark.parametrize("change, message", [
-    (dict(spike_N=30.0), "left the task's limits (peak |F| 35.0 N, limit 25 N)"),
+    (dict(spike_N=30.0), "left the task's limits: peak |F| 35.0 N at t 3.50 s (limit 25 N)"),
     (dict(push_from=2200), "first felt in phase press, not in touch"),
     (dict(press_N=1.5), "phase press pressed at most 1.5 N of its 4.0 N"),
     (dict(boundaries=[1500, 1400]), "inconsistent ground truth"),
@@ -64,3 +65,31 @@ def test_a_rejection_is_one_user_error_naming_task_seed_and_every_rule():
     text = str(e.value)
     assert text.startswith("the peg teacher demonstration, seed 8, is rejected: ")
     assert "success check failed" in text and "35.0 N" in text and "\n" not in text
+
+
+def _bending(n=4000, at=3200, txy=(3.0, 4.0), tz=0.0):
+    torque = np.zeros((n, 3))
+    torque[at, :2] = txy
+    torque[at + 100, 2] = tz
+    return torque
+
+
+def test_a_bending_moment_past_the_limit_is_named_as_such_not_as_force():
+    # The screw's limits: 25 N, 3 N m bending, 10 N m about the axis; |F| stays 5 N.
+    found = problems(make_task("screw"), recording(torque=_bending()), True)
+    (wrench,) = [p for p in found if "wrench" in p]
+    assert "limits: peak |t_xy| 5.00 N m at t 3.20 s (limit 3 N m)" in wrench
+    assert "|F|" not in wrench and "|tz|" not in wrench
+
+
+def test_every_limit_broken_is_named_with_its_peak_and_time():
+    found = problems(make_task("screw"), recording(spike_N=30.0, torque=_bending(tz=-12.5)), True)
+    (wrench,) = [p for p in found if "wrench" in p]
+    assert "peak |F| 35.0 N at t 3.50 s (limit 25 N), " in wrench
+    assert "peak |t_xy| 5.00 N m at t 3.20 s" in wrench
+    assert "peak |tz| 12.50 N m at t 3.30 s (limit 10 N m)" in wrench
+
+
+def test_a_wrench_inside_every_limit_is_not_reported():
+    found = problems(make_task("screw"), recording(torque=_bending(txy=(1.8, 2.4), tz=9.0)), True)
+    assert not any("wrench" in p for p in found), found

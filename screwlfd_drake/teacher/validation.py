@@ -5,7 +5,8 @@ is scored against, so a recording that breaks a rule is an error
 (DemonstrationRejected), never a file:
 - the task's forward success check holds at the end;
 - the wrench stays within the task's limits (tasks' wrench tables: every
-  sample's |F|, |tau|, |tau_z|);
+  sample's |F|, bending |t_xy| and |tz|); the message names each limit
+  broken with its peak, the peak's time and the limit;
 - the touch: the contact onset falls in the hand's contact phase (a guarded
   touch that ran out of travel without feeling the part is no touch), with
   |F| below the threshold before it and at the threshold there;
@@ -36,9 +37,7 @@ def problems(task, recording, success):
         out.append("the task's success check failed at the end")
     wrench = np.hstack([demo.torque_E, demo.force_E])
     if not task.within_wrench_limits(wrench):
-        limit = max(v["force_limit_N"] for v in task.wrench_limits.values())
-        out.append(f"the wrench left the task's limits (peak |F| {demo.force_norm().max():.1f} N, "
-                   f"limit {limit:.0f} N)")
+        out.append(f"the wrench left the task's limits: {', '.join(_excesses(task, demo))}")
     f = demo.force_norm()
     onset, threshold = demo.contact_onset, hand.contact_threshold_N
     if phase[onset] != hand.contact_phase:
@@ -73,6 +72,28 @@ def check(task, recording, success, seed):
     if found:
         raise DemonstrationRejected(f"the {task.name} teacher demonstration, seed {seed}, is "
                                     f"rejected: {'; '.join(found)}")
+
+
+# What the limits bound (wrench_E [tx, ty, tz, fx, fy, fz] -> per-sample
+# magnitude), each named and rounded as the message gives it.
+_MEASURES = (("force_limit_N", "|F|", "N", 1, lambda w: np.linalg.norm(w[:, 3:], axis=1)),
+             ("torque_limit_Nm", "|t_xy|", "N m", 2, lambda w: np.linalg.norm(w[:, :2], axis=1)),
+             ("tz_limit_Nm", "|tz|", "N m", 2, lambda w: np.abs(w[:, 2])))
+
+
+def _excesses(task, demo):
+    """One phrase per limit the wrench broke: its peak, when, and the limit
+    (the loosest of the task's phases, as Task.within_wrench_limits)."""
+    wrench = np.hstack([demo.torque_E, demo.force_E])
+    out = []
+    for key, name, unit, digits, measure in _MEASURES:
+        limit = max(v[key] for v in task.wrench_limits.values())
+        value = measure(wrench)
+        i = int(np.argmax(value))
+        if value[i] > limit:
+            out.append(f"peak {name} {value[i]:.{digits}f} {unit} at t {demo.t[i]:.2f} s "
+                       f"(limit {limit:g} {unit})")
+    return out
 
 
 def _name(hand, i):
