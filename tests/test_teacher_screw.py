@@ -40,6 +40,9 @@ def test_one_grasp_to_the_stop(tmp_path, meshcat_allowed):
     assert rec.station.task.forward_success(rec.station.plant, rec.plant_context)
     assert len(demo.grasp_intervals()) == 1 and len(demo.boundaries) == 1
     assert demo.force_norm().max() < 25.0
+    # The snug into the stop bends the screw its thread holds: 2.43 N m with
+    # a hand stiff in tilt, 1.64 giving way beyond 1.5 (the limit is 3).
+    assert np.linalg.norm(demo.torque_E[:, :2], axis=1).max() < 2.0
     assert demo.gripper_closed[0] == 1 and demo.gripper_closed[-1] == 0
 
 

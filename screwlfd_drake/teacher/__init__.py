@@ -7,6 +7,6 @@ report.DemoReport. Two hands, one recorder (recorder.record):
 - CompliantHand (compliant_hand.py) plays a phase script (script.py: peg,
   lock, battery) and yields to what it feels;
 - PoseScriptHand (pose_script_hand.py) replays a script of time (screw.py:
-  the regrasps), stiff.
+  the regrasps), giving way in tilt only to a bending moment past its limit.
 validation.py lists what every recording is checked for.
 """

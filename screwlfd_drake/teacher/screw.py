@@ -8,6 +8,12 @@ about 90 degrees, comes down and regrasps; repeated until the head seats,
 where a last small turn snugs it against the stop. Durations and angles
 vary per cycle (seeded) and the hand trembles.
 
+The thread holds the screw's axis, and the station's arm is stiff at E and
+couples rotations: a turn's joint dampers (the arm lags about 1 degree
+behind the command) and the snug's 0.1 degree into the stop each bend the
+held screw with 2-3 N m, up to the task's 3 N m limit. A person's wrist
+gives way to that: the PoseScriptHand does beyond 1.5 N m.
+
 Ground truth, from the teacher's own phase switches: contact_onset is the
 first sample of the press at which the wrist reads the contact threshold
 (2.5 N), as the person feels it; boundaries are the first samples of each
@@ -163,8 +169,8 @@ def demonstrate_screw(seed=0, threads=DEMO_THREADS, html=None, config=None, vali
     The block is at its nominal pose, as for the station's other teachers;
     the seed varies the person (angles, timing, tremor).
 
-    The teacher turns the rigid thread (no play): the scripted hand is stiff,
-    and in series with the thread's play the grasp gave along the axis under
+    The teacher turns the rigid thread (no play): the scripted hand is stiff
+    (but for its give in tilt), and in series with the thread's play the grasp gave along the axis under
     the press (the hand sank 1.6 mm at 3.6 N) and the stitched pitch came
     out 1.466 mm/rev, 17% over the thread's (measured; cause not pinned
     down). The bundled demonstrations were recorded on the rigid thread too.
