@@ -1,0 +1,19 @@
+# screwlfd evaluate experiments/novel_objects.yaml -o report/novel_objects
+kind: trials
+methods:
+- ours
+tasks:
+- novel_peg
+- novel_battery
+- novel_lock
+- novel_screw
+- novel_screw_pitch
+directions:
+- forward
+- reverse
+demonstrations:
+- complete
+trials_per_cell: 5
+first_seed: 1
+teacher_seeds:
+- 0
