@@ -1,4 +1,4 @@
-# screwlfd evaluate experiments/dev_check.yaml -o /work/runs/dev_check
+# screwlfd evaluate experiments/dev_check.yaml -o report/dev_check
 kind: trials
 methods:
 - ours
