@@ -103,9 +103,9 @@ class SkillSupervisor(LeafSystem):
     reversed primitives), each until released or stalled -> RELEASED after
     the last -> REVERSE_DMP -> DONE; with `unload_after_stall`, a primitive
     listed in `unload` (the controller lists the rotations) before the last
-    that stalls goes UNLOAD first (a new epoch of the same
-    primitive; progress_enable UNLOAD: it backs off its axial load) until
-    progress settles or unload_timeout_s, then on to the next. With regrasp enabled, a primitive whose
+    that stalls goes UNLOAD first (a new epoch of the same primitive;
+    progress_enable UNLOAD: it backs off its axial load) until progress
+    settles or unload_timeout_s, then on to the next. With regrasp enabled, a primitive whose
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
     (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
     primitive again from the new pose. From any mode: SAFE_HOLD on abort,
