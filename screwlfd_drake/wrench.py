@@ -50,6 +50,20 @@ def scalar_load(wrench_E, s_E, q_E, weights):
             + weights.kF_perp * f_perp + weights.kT_perp * t_perp)
 
 
+def contact_load(wrench_E, s_E, q_E, weights):
+    """The unsigned load: every term of `scalar_load` in magnitude.
+
+    kF_par |F_par| + kT_par |tau_par| + kF_perp F_perp + kT_perp tau_perp, so
+    no term can cancel another: zero only when the tool is free. The release
+    test's load (decisions E18): a spring that drives the motion (the lock's
+    plug turning back) gives a negative axial term that cancels the dither's
+    positive perpendicular one in L.
+    """
+    f_par, t_par, f_perp, t_perp = axis_decomposition(wrench_E, s_E, q_E)
+    return (weights.kF_par * abs(f_par) + weights.kT_par * abs(t_par)
+            + weights.kF_perp * f_perp + weights.kT_perp * t_perp)
+
+
 def force_norm(wrench_E):
     """|F| of a wrench [tx, ty, tz, fx, fy, fz]."""
     return math.sqrt(wrench_E[3] ** 2 + wrench_E[4] ** 2 + wrench_E[5] ** 2)

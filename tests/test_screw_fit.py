@@ -154,3 +154,30 @@ def test_primitive_dict_round_trip():
     back = Primitive.from_dict(prim.to_dict())
     assert back.theta_end == prim.theta_end and np.isinf(back.h)
     np.testing.assert_array_equal(back.s, prim.s)
+
+
+def test_a_small_turn_in_place_is_a_rotation_and_a_small_wobble_a_translation():
+    # 2.5 deg about an axis 0.5 mm from E: a key barely begun to turn.
+    t, R, p = screw_motion([0, 0, 1], [0.0005, 0, 0], 0.0, np.deg2rad(2.5), n=400)
+    prim, _ = fit_segment(t, R, p)
+    assert prim.kind == "screw"
+    np.testing.assert_allclose(prim.theta_end, np.deg2rad(2.5), rtol=1e-3)
+    off = ScrewFitConfig(translation_by_resolution=False)
+    assert fit_segment(t, R, p, off)[0].kind == "translation"
+    # 20 mm of insertion with 2 deg of wobble stays a translation.
+    n = 1000
+    u = np.linspace(0, 1, n)
+    pW = 0.02 * u[:, None] * np.array([0, 0, 1.0])
+    R = g.exp_so3(np.deg2rad(2.0) * u[:, None] * np.array([1.0, 0, 0]))
+    assert fit_segment(np.arange(n) / 1000.0, R, pW)[0].kind == "translation"
+
+
+def test_a_cut_motion_runs_at_its_end_speed():
+    from screwlfd_drake.learning.screw_fit import end_speed_duration
+    # The first 0.3 s of a 1 s min-jerk turn: accelerating when it was cut.
+    t, R, p = screw_motion([0, 0, 1], [0, 0, 0], 0.0, np.pi / 2, n=1000)
+    prim, _ = fit_segment(t[:300], R[:300], p[:300])
+    d = end_speed_duration(prim, t[:300], R[:300], p[:300])
+    speed_end = np.pi / 2 * (30 * 0.25**2 - 60 * 0.25**3 + 30 * 0.25**4)  # at 0.25 s
+    assert prim.theta_end / d == pytest.approx(speed_end, rel=0.15)
+    assert d < prim.duration_s

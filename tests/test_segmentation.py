@@ -233,3 +233,23 @@ def test_a_tremor_burst_in_a_dwell_does_not_pull_the_boundary():
                          smooth_onset(ROT, np.deg2rad(40), 1500)])
     segs = sg.segment_features(features(xi), CFG, RATE)
     assert len(segs) == 2 and 1800 <= segs[1][0] < 1870, segs
+
+
+def test_a_cut_motion_still_moving_at_the_end_is_no_dwell():
+    # An insertion, then a turn the recording cut 3 deg after it began.
+    xi = steps((TRANS, 0.02, 1200), (TRANS, 0.0, 300), (ROT, np.deg2rad(10), 300))
+    F = features(xi)
+    segs = [(0, 1500), (1500, 1800)]
+    assert sg.moving_at_end(F, segs[-1])
+    assert sg.cleanup_dwells(F, segs, CFG, cut_end=True) == segs
+    # A recording that goes on past the contact phase was not cut there.
+    assert sg.cleanup_dwells(F, segs, CFG) == [(0, 1800)]
+    # The same 3 deg turn that came to rest before the end is a dwell.
+    xi = steps((TRANS, 0.02, 1200), (TRANS, 0.0, 300), (ROT, np.deg2rad(10), 300), (ROT, 0.0, 200))
+    F = features(xi)
+    assert not sg.moving_at_end(F, (1500, 2000))
+    assert sg.cleanup_dwells(F, [(0, 1500), (1500, 2000)], CFG, cut_end=True) == [(0, 2000)]
+    # And the rule can be switched off.
+    off = SegmentationConfig(keep_begun_end=False)
+    F = features(steps((TRANS, 0.02, 1200), (TRANS, 0.0, 300), (ROT, np.deg2rad(10), 300)))
+    assert sg.cleanup_dwells(F, segs, off, cut_end=True) == [(0, 1800)]

@@ -124,6 +124,10 @@ class ReleaseProbingConfig:
     # dither's contact load keeps 95% of its amplitude. 0 reads the raw load.
     wrench_filter_s: float = 0.05
     load_threshold: float = 0.1    # released when median |L| over a window is below
+    # The release test reads every term of L in magnitude (wrench.contact_load,
+    # decisions E18): signed, a spring that drives the motion cancels the
+    # dither's contact and the lock's key read released 22 deg before shut.
+    unsigned_load: bool = True
 
 
 @dataclass

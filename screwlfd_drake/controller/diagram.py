@@ -172,7 +172,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
     progress = add("progress_admittance", ProgressAdmittance(
         primitives, config.load_translation, config.load_screw, config.progress, dt,
-        probe_filter_s=0.0 if forward else config.probing.wrench_filter_s))
+        probe_filter_s=0.0 if forward else config.probing.wrench_filter_s,
+        probe_unsigned=not forward and config.probing.unsigned_load))
     selector = add("pose_selector", PoseSelector(_SELECTOR_NAMES, dt))
     admittance = add("cartesian_admittance", CartesianAdmittance(config.admittance_6d, dt))
 

@@ -122,9 +122,18 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  # default 1 s keys them again (docs/decisions.md E16).
                  ("controller", "progress", "window_stall_s"): 0.0,
                  ("controller", "progress", "window_stall_speed_fraction"):
-                     ProgressAdmittanceConfig().window_stall_speed_fraction}
+                     ProgressAdmittanceConfig().window_stall_speed_fraction,
+                 # Rows before them merged a cut's begun motion into the one
+                 # before it and fitted a small rotation in place as a
+                 # translation (docs/decisions.md L11).
+                 ("learning", "segmentation", "keep_begun_end"): False,
+                 ("learning", "screw_fit", "translation_by_resolution"): False,
+                 ("learning", "begun_end_speed"): False,
+                 # Rows before it read the signed load in the release test (E18).
+                 ("controller", "probing", "unsigned_load"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
-                 ("controller", "supervisor", "unload_timeout_s"))
+                 ("controller", "supervisor", "unload_timeout_s"),
+                 ("controller", "probing", "unsigned_load"))
 
 
 def key_dict(experiment: dict):

@@ -38,6 +38,9 @@ class SegmentationConfig:
     # the 99th percentile of the smoothed tremor of a hand at rest.
     feature_min_rotation_deg_s: float = 1.0
     feature_min_translation_m_s: float = 0.001
+    # Ours: a last segment still clearly moving where the recording ends is the
+    # begun motion of a cut demonstration, never a dwell (decisions L11).
+    keep_begun_end: bool = True
 
 
 @dataclass
@@ -47,8 +50,11 @@ class ScrewFitConfig:
     loss: str = "huber"               # screw_fitting.loss ("huber" or "l2")
     huber_delta: float = 0.002        # ours: |weighted residual| where Huber turns linear
     resample_points: int = 100        # ours: samples after uniform-progress resampling
-    # Ours: a segment whose accumulated rotation is below this is a pure translation.
+    # Ours: a segment whose accumulated rotation is below this is a pure
+    # translation, if its translation is the better resolved part
+    # (translation_by_resolution; decisions L11) or always (False).
     pure_translation_rotation_deg: float = 5.0
+    translation_by_resolution: bool = True
     # Ours: the sideways play a demonstration in contact can leave unseen
     # (the peg's 0.5 mm radial clearance, the lock's 0.4 mm keyway play), the
     # floor of a primitive's direction uncertainty (learning/evidence.py).
@@ -89,6 +95,10 @@ class LearningConfig:
     # ours: motion after the onset shorter than this is the hand's tremor and
     # give, not a direction (the teachers' move 0.04-0.7 mm in the window).
     alignment_min_motion_after_m: float = 1e-3
+    # ours: a demonstration cut while moving gives its last primitive the
+    # speed it had in its last 0.1 s, not its mean: a turn cut 1-5 deg after
+    # it began averages a tenth of its cruising speed (decisions L11).
+    begun_end_speed: bool = True
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     screw_fit: ScrewFitConfig = field(default_factory=ScrewFitConfig)

@@ -349,6 +349,40 @@ def accumulated_rotation(R_rel, p_rel):
     return float(np.linalg.norm(xi[:, :3].sum(axis=0)))
 
 
+def _is_translation(rotation, translation, cfg):
+    """A segment is a pure translation if it turns less than 5 deg and its
+    translation is the better resolved part (each over its resolution, 0.5 mm
+    and 0.5 deg): a key barely begun to turn in place is a rotation."""
+    if rotation >= np.deg2rad(cfg.pure_translation_rotation_deg):
+        return False
+    return not cfg.translation_by_resolution or translation / cfg.direction_resolution_m >= rotation / cfg.direction_resolution_rad
+
+
+END_SPEED_WINDOW_S = 0.1
+
+
+def end_speed_duration(primitive, t, R, p):
+    """The duration at which the primitive runs at the speed of its last 0.1 s
+    (never longer than its own): for a motion the recording cut short.
+
+    The speed is the primitive's own coordinate: the rotation (a screw) or
+    the translation along s (a translation) over the window.
+    """
+    t, R, p = np.asarray(t, float), np.asarray(R, float), np.asarray(p, float)
+    k = int(np.searchsorted(t, t[-1] - END_SPEED_WINDOW_S))
+    if k >= len(t) - 1 or primitive.theta_end <= 0:
+        return primitive.duration_s
+    if primitive.kind == "translation":
+        # s is in the segment's start frame; p is in W.
+        s_W = R[0] @ np.asarray(primitive.s, float)
+        advance = float(s_W @ (p[-1] - p[k]))
+    else:
+        advance = accumulated_rotation(R[k:], p[k:])
+    if advance <= 0:
+        return primitive.duration_s
+    return float(min(primitive.duration_s, primitive.theta_end * (t[-1] - t[k]) / advance))
+
+
 def fit_segment(t, R, p, config=None, variant="reduced", solver=None):
     """Fit one segment's poses (R (N,3,3), p (N,3)) at times t: (Primitive, FitReport or None).
 
@@ -369,7 +403,7 @@ def fit_segment(t, R, p, config=None, variant="reduced", solver=None):
     ref = min(int(np.searchsorted(prog, 0.5)), len(p) - 1)
     R_rel, p_rel = relative_poses(R, p, ref)
     rotation = accumulated_rotation(R, p)
-    if rotation < np.deg2rad(cfg.pure_translation_rotation_deg):
+    if _is_translation(rotation, float(np.linalg.norm(p[-1] - p[0])), cfg):
         d, dist = fit_translation(R_rel, p_rel)
         evidence = translation_evidence(p_rel, d, rotation, cfg.direction_resolution_m)
         return Primitive("translation", d, np.zeros(3), float("inf"), dist, duration, evidence), None

@@ -222,19 +222,25 @@ def merge_similar(F, segments, cfg):
     return segs
 
 
-def cleanup_dwells(F, segments, cfg):
+def cleanup_dwells(F, segments, cfg, cut_end=False):
     """Merge segments below both dwell thresholds into a neighbour, smallest first.
 
     The neighbour is the one whose directions agree more; with no evidence
     either way the dwell joins the segment before it (so the boundary stays
-    where the next motion starts).
+    where the next motion starts). With `cut_end` (the recording ends in
+    contact), the last segment is no dwell while it is still clearly moving
+    at the end (`moving_at_end`): that is the begun motion of an unfinished
+    demonstration, which the skill must extrapolate, and merged it would
+    bend the fit of the motion before it.
     """
     segs = list(segments)
     min_w = np.deg2rad(cfg.dwell_rotation_deg)
     min_v = cfg.dwell_translation_m
+    begun = cut_end and cfg.keep_begun_end and bool(segs) and moving_at_end(F, segs[-1])
     while len(segs) > 1:
         dirs = [_seg_dirs(F, s, cfg) for s in segs]
-        small = [i for i, d in enumerate(dirs) if d.rotation < min_w and d.translation < min_v]
+        small = [i for i, d in enumerate(dirs) if d.rotation < min_w and d.translation < min_v
+                 and not (begun and i == len(segs) - 1 and not d.directionless)]
         if not small:
             break
         i = min(small, key=lambda k: max(dirs[k].rotation / min_w, dirs[k].translation / min_v))
@@ -251,7 +257,24 @@ def cleanup_dwells(F, segments, cfg):
     return segs
 
 
-def segment_features(F, cfg, rate_hz=1000.0):
+# The recording's last 20 ms decide whether it ends mid-motion: longer than a
+# tremor burst above the threshold after smoothing.
+END_WINDOW_STEPS = 20
+
+
+def moving_at_end(F, seg):
+    """True if every one of the segment's last 20 steps is a clear motion.
+
+    A complete demonstration's contact phase ends with the hand still (the
+    task done, the hand about to open); one cut short ends mid-motion.
+    """
+    a, b = seg
+    if b - a < END_WINDOW_STEPS or b != F.num_steps:
+        return False
+    return bool(np.all(F.speed[b - END_WINDOW_STEPS:b] > CLEAR_MOTION))
+
+
+def segment_features(F, cfg, rate_hz=1000.0, cut_end=False):
     """All scanning and refinement steps on precomputed features; step ranges."""
     cuts = scan_blocks(F, cfg)
     M = F.num_steps
@@ -260,7 +283,7 @@ def segment_features(F, cfg, rate_hz=1000.0):
     segs = merge_similar(F, segs, cfg)
     while True:
         before = len(segs)
-        segs = merge_similar(F, cleanup_dwells(F, segs, cfg), cfg)
+        segs = merge_similar(F, cleanup_dwells(F, segs, cfg, cut_end), cfg)
         if len(segs) == before:
             break
     # 20 ms of motion marks an onset: longer than a tremor burst above the
@@ -301,12 +324,13 @@ def _configs(config):
     return config.segmentation, config.smoothing
 
 
-def segment(R, p, config=None, rate_hz=1000.0, smoothed=False):
+def segment(R, p, config=None, rate_hz=1000.0, smoothed=False, cut_end=False):
     """Twist-direction segmentation of a pose sequence (R (N,3,3), p (N,3)).
 
     Returns [(start, end), ...] pose index ranges (end exclusive) that
     partition 0..N. `config` is a LearningConfig (smoothing + segmentation)
-    or a SegmentationConfig; pass smoothed=True if (R, p) already are.
+    or a SegmentationConfig; pass smoothed=True if (R, p) already are, and
+    cut_end=True if the recording ended in contact there (`cleanup_dwells`).
     """
 
     seg_cfg, smooth_cfg = _configs(config)
@@ -319,7 +343,7 @@ def segment(R, p, config=None, rate_hz=1000.0, smoothed=False):
         xi = geometry.relative_twists(R, p)
     else:
         _, _, xi = smooth_se3(R, p, rate_hz, smooth_cfg)
-    steps = segment_features(direction_features(xi, seg_cfg, rate_hz), seg_cfg, rate_hz)
+    steps = segment_features(direction_features(xi, seg_cfg, rate_hz), seg_cfg, rate_hz, cut_end)
     return steps_to_pose_segments(steps, n)
 
 
@@ -401,8 +425,9 @@ def segment_demonstration(demo, config=None, smoothed_poses=None, segmenter=None
     Rs, ps = smoothed_poses
     segments = []
     for k, (a, b) in enumerate(intervals):
+        kwargs = {} if segmenter else {"cut_end": b >= demo.num_samples}
         segs = (segmenter or segment)(Rs[a:b], ps[a:b], config, rate_hz=demo.sample_rate_hz,
-                                      smoothed=True)
+                                      smoothed=True, **kwargs)
         segs = [(a + s, a + e) for s, e in segs]
         if k > 0:
             # A regrasp: the hand closes, then the motion resumes. The segment

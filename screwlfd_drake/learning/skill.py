@@ -30,8 +30,10 @@ from screwlfd_drake.learning.config import InjectionConfig, LearningConfig
 from screwlfd_drake.demonstrations.contact import alignment_check
 from screwlfd_drake.learning.dmp import CartesianDmp
 from screwlfd_drake.learning.injection import inject
-from screwlfd_drake.learning.screw_fit import Primitive, accumulated_rotation, fit_segment
-from screwlfd_drake.learning.segmentation import contact_grasp_intervals, segment
+from screwlfd_drake.learning.direction_features import direction_features
+from screwlfd_drake.learning.screw_fit import (Primitive, accumulated_rotation, end_speed_duration,
+                                              fit_segment)
+from screwlfd_drake.learning.segmentation import contact_grasp_intervals, moving_at_end, segment
 from screwlfd_drake.learning.smoothing import smooth_pieces
 
 SKILL_FORMAT = "screwlfd-skill"
@@ -255,7 +257,8 @@ def learn(demo, config=None, return_trace=False, source=None):
     else:
         t_c, R_c, p_c = demo.t[onset:end], Rs[onset:end], ps[onset:end]
         index = np.arange(onset, end)
-    local = segment(R_c, p_c, cfg, rate_hz=rate, smoothed=True)
+    cut_end = end >= demo.num_samples   # the recording ends in contact: cut short
+    local = segment(R_c, p_c, cfg, rate_hz=rate, smoothed=True, cut_end=cut_end)
     lap("segmentation")
     prims, seg_info, skipped = [], [], []
     min_rot = 2 * np.deg2rad(cfg.segmentation.small_motion_rotation_deg)
@@ -276,6 +279,15 @@ def learn(demo, config=None, return_trace=False, source=None):
                              "solver": report.solver, "success": report.success,
                              "rms_rotation_rad": report.rms_rotation,
                              "rms_translation_m": report.rms_translation}})
+    # A stitched motion's time includes the regrasps: its mean speed is the
+    # one the controller's regrasping pace was set with (not changed here).
+    if cfg.begun_end_speed and cut_end and stitched is None and prims and local[-1][1] == len(p_c):
+        a = local[-1][0]
+        if moving_at_end(direction_features(geometry.relative_twists(R_c[a:], p_c[a:]),
+                                            cfg.segmentation, rate), (0, len(p_c) - 1 - a)):
+            last = prims[-1]
+            prims[-1] = dataclasses.replace(
+                last, duration_s=end_speed_duration(last, t_c[a:], R_c[a:], p_c[a:]))
     lap("screw_fit")
     prims = inject(prims, cfg.injection)  # experiments only: nothing at the defaults
     segments = [tuple(s["samples"]) for s in seg_info]

@@ -8,7 +8,7 @@ from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.controller.config import LoadWeights, ProgressAdmittanceConfig
 from screwlfd_drake.systems.modes import Flag, ProgressMode
-from screwlfd_drake.wrench import scalar_load
+from screwlfd_drake.wrench import contact_load, scalar_load
 
 _ON, _OFF = float(Flag.ON), float(Flag.OFF)
 _FROZEN, _UNLOAD = float(ProgressMode.FROZEN), float(ProgressMode.UNLOAD)
@@ -87,7 +87,9 @@ class ProgressAdmittance(LeafSystem):
       epoch; = load when probe_filter_s is 0), for the release test: a real
       wrist sensor's noise (0.3 N) alone gives a per-tick median |L| of
       0.2, above the 0.1 release threshold, while the 1 Hz dither's
-      contact load passes a 50 ms filter almost whole.
+      contact load passes a 50 ms filter almost whole. With
+      probe_unsigned, the filtered wrench's `wrench.contact_load` instead
+      (every term in magnitude: no term cancels another).
 
     Per tick: L from the wrench about the axis, then the paper's
     M_theta v' + B_theta v = -L integrated exactly over the tick (L held),
@@ -97,7 +99,8 @@ class ProgressAdmittance(LeafSystem):
     """
 
     def __init__(self, primitives, load_translation=LoadWeights(), load_screw=LoadWeights(),
-                 config=ProgressAdmittanceConfig(), period_s=1e-3, probe_filter_s=0.0):
+                 config=ProgressAdmittanceConfig(), period_s=1e-3, probe_filter_s=0.0,
+                 probe_unsigned=False):
         super().__init__()
         if not primitives:
             raise ValueError("ProgressAdmittance needs at least one primitive")
@@ -115,6 +118,9 @@ class ProgressAdmittance(LeafSystem):
         self._stall_fraction = config.termination_speed_fraction
         self._stall_ticks = max(1, round(config.termination_duration_s / period_s))
         self._probe_alpha = period_s / (probe_filter_s + period_s) if probe_filter_s > 0 else None
+        if probe_unsigned and self._probe_alpha is None:
+            self._probe_alpha = 1.0   # unfiltered: the filter's state is the last wrench
+        self._probe_fn = contact_load if probe_unsigned else scalar_load
         # The window rule: theta at every checkpoint of the last window_stall_s.
         self._checkpoint_ticks = max(1, round(_CHECKPOINT_S / period_s))
         self._window_slots = round(config.window_stall_s / (self._checkpoint_ticks * period_s))
@@ -176,7 +182,7 @@ class ProgressAdmittance(LeafSystem):
             filtered = context.get_discrete_state(self._wrench_filtered).get_value()
             filtered = filtered + self._probe_alpha * (wrench - filtered)
             state.set_value(self._wrench_filtered, filtered)
-            state.get_mutable_vector(self._probe_load).SetAtIndex(0, scalar_load(
+            state.get_mutable_vector(self._probe_load).SetAtIndex(0, self._probe_fn(
                 filtered, axis[:3], axis[3:], self._weights[i]))
         # Exact step of v' = -(B v + L) / M with L held over the tick.
         steady = -load / self._damping[i]

@@ -34,3 +34,15 @@ def test_perpendicular_parts_always_add_to_the_load():
 
 def test_lateral_torque_ignores_tz():
     assert lateral_torque_norm(wrench((3.0, 4.0, 100.0))) == pytest.approx(5.0)
+
+
+def test_contact_load_lets_no_term_cancel_another():
+    # The lock's plug turning back on its spring: an aiding axial torque
+    # (L's axial term negative) and the dither's lateral contact (positive).
+    from screwlfd_drake.wrench import contact_load
+    weights = LoadWeights(kF_par=1.0, kT_par=30.0, kF_perp=0.1, kT_perp=0.1)
+    w = wrench((0.0, 0.0, 0.009), (2.7, 0.0, 0.0))
+    s, q = (0.0, 0.0, 1.0), (0.0, 0.0, 0.0)
+    assert abs(scalar_load(w, s, q, weights)) < 0.01          # cancels: reads "free"
+    assert contact_load(w, s, q, weights) == pytest.approx(30 * 0.009 + 0.1 * 2.7)
+    assert contact_load(wrench(), s, q, weights) == 0.0
