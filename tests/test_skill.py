@@ -127,3 +127,16 @@ def test_a_demonstration_starting_in_contact_has_no_dmp():
     skill = learn(validate(slice_demo(demo, truth.contact_onset, demo.num_samples)))
     assert skill.forward_dmp is None and skill.reverse_dmp is None
     assert len(skill.primitives) == len(truth.motions)
+
+
+def test_a_recording_cut_while_the_peg_slides_on_keeps_its_slide():
+    from screwlfd_drake.learning.skill import continues_after_contact
+    # Approach down -z, contact from sample 100 to 200, then on down 5 mm
+    # below the contact force (a cut demonstration) or back up 1 mm (released).
+    z = np.concatenate([np.linspace(0.1, 0.05, 101)[:-1], np.full(100, 0.05),
+                        np.linspace(0.05, 0.045, 100)])
+    p = np.stack([np.zeros_like(z), np.zeros_like(z), z], axis=1)
+    assert continues_after_contact(p, 100, 200, 1000.0)
+    p[200:, 2] = np.linspace(0.05, 0.051, 100)
+    assert not continues_after_contact(p, 100, 200, 1000.0)
+    assert not continues_after_contact(p, 100, 300, 1000.0)   # ends in contact

@@ -41,7 +41,8 @@ def _load(tmp_path, text):
 def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatch):
     # report/paper_tables ran before controller.probing.wrench_filter_s,
     # controller.progress.window_stall_s, controller.supervisor.unload_after_stall
-    # and learning.alignment_min_motion_after_m existed (the release test read
+    # and learning.alignment_min_motion_after_m existed, nor the L11, L12 and
+    # E18 switches (all off then) (the release test read
     # the raw load, = 0; no window stall rule, = 0; no unload; the alignment
     # check's after-window floor was 0.2 mm, <= 0): at those values every row
     # keeps its key; at today's defaults (0.05 s, 1 s) a rerun runs them again.
@@ -57,6 +58,11 @@ def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatc
         e.controller.progress.window_stall_s = 0.0
         e.controller.supervisor.unload_after_stall = False
         e.learning.alignment_min_motion_after_m = 0.0
+        e.learning.segmentation.keep_begun_end = False
+        e.learning.screw_fit.translation_by_resolution = False
+        e.learning.begun_end_speed = False
+        e.learning.cut_in_free_slide = False
+        e.controller.probing.unsigned_load = False
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)

@@ -129,6 +129,7 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("learning", "segmentation", "keep_begun_end"): False,
                  ("learning", "screw_fit", "translation_by_resolution"): False,
                  ("learning", "begun_end_speed"): False,
+                 ("learning", "cut_in_free_slide"): False,
                  # Rows before it read the signed load in the release test (E18).
                  ("controller", "probing", "unsigned_load"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),

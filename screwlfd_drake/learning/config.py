@@ -99,6 +99,11 @@ class LearningConfig:
     # speed it had in its last 0.1 s, not its mean: a turn cut 1-5 deg after
     # it began averages a tenth of its cruising speed (decisions L11).
     begun_end_speed: bool = True
+    # ours: a recording that ends with the tool still going on along its
+    # approach after the last forceful sample was cut inside the task (a peg
+    # sliding down its hole below the 2.5 N contact force): its contact phase
+    # runs to the recording's end (decisions L12).
+    cut_in_free_slide: bool = True
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     screw_fit: ScrewFitConfig = field(default_factory=ScrewFitConfig)

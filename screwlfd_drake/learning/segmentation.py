@@ -222,6 +222,20 @@ def merge_similar(F, segments, cfg):
     return segs
 
 
+def _turns_away(d, before):
+    """Is d a motion of another kind than `before`: a part (rotation or
+    translation) that one shows and the other does not, e.g. a key's turn
+    begun after its straight insertion?
+
+    Only a new kind counts: a change of direction within the same kind (the
+    battery's press-down begun in the last part of its turn) is left to the
+    paper's rules, which merge it.
+    """
+    if d.directionless:
+        return False
+    return bool(d.w.any() != before.w.any() or d.v.any() != before.v.any())
+
+
 def cleanup_dwells(F, segments, cfg, cut_end=False):
     """Merge segments below both dwell thresholds into a neighbour, smallest first.
 
@@ -229,18 +243,22 @@ def cleanup_dwells(F, segments, cfg, cut_end=False):
     either way the dwell joins the segment before it (so the boundary stays
     where the next motion starts). With `cut_end` (the recording ends in
     contact), the last segment is no dwell while it is still clearly moving
-    at the end (`moving_at_end`): that is the begun motion of an unfinished
+    at the end (`moving_at_end`), at least a block long, and a motion of
+    another kind than the segment before it (`_turns_away`): that is the begun motion of an unfinished
     demonstration, which the skill must extrapolate, and merged it would
     bend the fit of the motion before it.
     """
     segs = list(segments)
     min_w = np.deg2rad(cfg.dwell_rotation_deg)
     min_v = cfg.dwell_translation_m
-    begun = cut_end and cfg.keep_begun_end and bool(segs) and moving_at_end(F, segs[-1])
+    # A begun motion shorter than a block showed no direction the scan confirmed.
+    begun = (cut_end and cfg.keep_begun_end and bool(segs) and moving_at_end(F, segs[-1])
+             and segs[-1][1] - segs[-1][0] >= cfg.block_length_samples)
     while len(segs) > 1:
         dirs = [_seg_dirs(F, s, cfg) for s in segs]
+        keep = begun and _turns_away(dirs[-1], dirs[-2])
         small = [i for i, d in enumerate(dirs) if d.rotation < min_w and d.translation < min_v
-                 and not (begun and i == len(segs) - 1 and not d.directionless)]
+                 and not (keep and i == len(segs) - 1)]
         if not small:
             break
         i = min(small, key=lambda k: max(dirs[k].rotation / min_w, dirs[k].translation / min_v))

@@ -212,6 +212,28 @@ class LearningTrace:
     timings: dict = field(default_factory=dict)
 
 
+# The tool's net motion along the approach after the last contact sample
+# above which the recording was cut inside the task (decisions L12): the
+# direction resolution of a fit; a complete peg or lock demonstration withdraws
+# (-1.3 to +0.1 mm), a cut peg slides on (+0.6 to +23 mm).
+CONTINUES_AFTER_CONTACT_M = 5e-4
+_APPROACH_WINDOW_S = 0.1
+
+
+def continues_after_contact(p, onset, end, rate_hz):
+    """True if, after the contact phase's last forceful sample, the tool goes
+    on along its approach to the recording's end: a peg cut while it slides
+    down its hole at less than the contact force, not a release."""
+    n = len(p)
+    if end >= n or onset < 1:
+        return False
+    approach = p[onset] - p[max(0, onset - int(round(_APPROACH_WINDOW_S * rate_hz)))]
+    norm = np.linalg.norm(approach)
+    if norm == 0:
+        return False
+    return float((p[-1] - p[end - 1]) @ approach / norm) >= CONTINUES_AFTER_CONTACT_M
+
+
 def learn(demo, config=None, return_trace=False, source=None):
     """Learn a Skill from one Demonstration (the pipeline in the module docstring)."""
     cfg = config or LearningConfig()
@@ -230,6 +252,8 @@ def learn(demo, config=None, return_trace=False, source=None):
     rate = cfg.sample_rate_hz
     R, p = demo.poses()
     onset, end = contact_phase(demo, cfg.contact_force_threshold_n)
+    if cfg.cut_in_free_slide and continues_after_contact(p, onset, end, rate):
+        end = demo.num_samples
     intervals = contact_grasp_intervals(demo, onset, end)
     cuts = [onset, end] + [c for iv in intervals for c in iv]
     Rs, ps = smooth_pieces(R, p, rate, cuts, cfg.smoothing)
