@@ -27,7 +27,8 @@ REVERSE_08 = pytest.mark.xfail(strict=True, reason=(
 
 @pytest.mark.slow
 @pytest.mark.parametrize("direction, unfinished", [  # 0.8 keeps part of the seating move
-    ("forward", 1.0), ("reverse", 1.0), ("forward", 0.8), pytest.param("reverse", 0.8, marks=REVERSE_08)])
+    ("forward", 1.0), ("reverse", 1.0), ("forward", 0.8),
+    pytest.param("reverse", 0.8, marks=REVERSE_08)])
 def test_battery_trial(direction, unfinished):
     result = run_trial(experiment("battery", direction, unfinished))
     # Progress past the demonstrated end is the forward skill's requirement

@@ -355,7 +355,8 @@ def _is_translation(rotation, translation, cfg):
     and 0.5 deg): a key barely begun to turn in place is a rotation."""
     if rotation >= np.deg2rad(cfg.pure_translation_rotation_deg):
         return False
-    return not cfg.translation_by_resolution or translation / cfg.direction_resolution_m >= rotation / cfg.direction_resolution_rad
+    return (not cfg.translation_by_resolution
+            or translation / cfg.direction_resolution_m >= rotation / cfg.direction_resolution_rad)
 
 
 END_SPEED_WINDOW_S = 0.1

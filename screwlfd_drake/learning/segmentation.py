@@ -244,9 +244,9 @@ def cleanup_dwells(F, segments, cfg, cut_end=False):
     where the next motion starts). With `cut_end` (the recording ends in
     contact), the last segment is no dwell while it is still clearly moving
     at the end (`moving_at_end`), at least a block long, and a motion of
-    another kind than the segment before it (`_turns_away`): that is the begun motion of an unfinished
-    demonstration, which the skill must extrapolate, and merged it would
-    bend the fit of the motion before it.
+    another kind than the segment before it (`_turns_away`): that is the
+    begun motion of an unfinished demonstration, which the skill must
+    extrapolate, and merged it would bend the fit of the motion before it.
     """
     segs = list(segments)
     min_w = np.deg2rad(cfg.dwell_rotation_deg)
