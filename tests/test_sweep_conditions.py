@@ -63,6 +63,8 @@ def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatc
         e.learning.begun_end_speed = False
         e.learning.cut_in_free_slide = False
         e.controller.probing.unsigned_load = False
+        e.controller.supervisor.probe_after_demonstrated_length = False
+        e.controller.supervisor.intermediate_bound_factor = 0.0
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)

@@ -171,6 +171,20 @@ class SupervisorConfig:
     # translation keeps its load (the battery's plate, held compressed).
     unload_after_stall: bool = True
     unload_timeout_s: float = 2.0
+    # Reverse, ours: a reversed primitive is probed for release only once it
+    # has undone its demonstrated motion (decisions E20): the demonstration
+    # was in contact all along it. Free is not out: the battery's cell, freed
+    # by its turn, slid 1.5 s and was released 3.8 mm inside its open bed.
+    # Not with regrasp (progress restarts per grasp).
+    probe_after_demonstrated_length: bool = True
+    # Reverse, ours: a primitive between the first and the last (done whole in
+    # the demonstration, and followed by another) ends as released at this
+    # multiple of its demonstrated length (E20). The probe cannot catch the
+    # battery's freed cell, which lies within the dither's reach of floor and
+    # plate (E19); its turn ran on to 70 deg, where DiffIK stuck. The first
+    # (the forward's last, cut or run past it) and the last (it ends at
+    # release: an object longer than demonstrated) are unbounded. 0 disables.
+    intermediate_bound_factor: float = 2.0
 
 
 @dataclass

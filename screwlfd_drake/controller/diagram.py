@@ -166,7 +166,13 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     supervisor = add("supervisor", SkillSupervisor(
         direction, n_primitives, needs_alignment and forward, config.regrasp, config.supervisor, dt,
         free_space=dmp is not None, early_stall_theta=early_stall, early_stall_fallback=fallback,
-        unload=[i for i, p in enumerate(primitives[:n_primitives]) if p.kind == "screw"]))
+        unload=[i for i, p in enumerate(primitives[:n_primitives]) if p.kind == "screw"],
+        probe_from={i: abs(float(p.theta_end)) for i, p in enumerate(primitives[:n_primitives])}
+        if config.supervisor.probe_after_demonstrated_length and not config.regrasp.enabled
+        else None,
+        bounds={i: config.supervisor.intermediate_bound_factor * abs(float(p.theta_end))
+                for i, p in enumerate(primitives[:n_primitives]) if 0 < i < n_primitives - 1}
+        if config.supervisor.intermediate_bound_factor > 0 else None))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
     adapt = config.adaptation.enabled
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
@@ -242,6 +248,7 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         wire(supervisor, "primitive_epoch", prober, "primitive_epoch")
         wire(supervisor, "probe_enable", prober, "enable")
         wire(prober, "released", supervisor, "released")
+        wire(generator, "theta_measured", supervisor, "theta_measured")
         wire(prober, "X_WE_desired", selector, "X_WE_primitive")
 
     _export_input(b, "X_WE_measured", measured_inputs)

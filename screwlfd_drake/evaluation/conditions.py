@@ -131,21 +131,31 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("learning", "begun_end_speed"): False,
                  ("learning", "cut_in_free_slide"): False,
                  # Rows before it read the signed load in the release test (E18).
-                 ("controller", "probing", "unsigned_load"): False}
+                 ("controller", "probing", "unsigned_load"): False,
+                 # Rows before it probed from the primitive's start (E20).
+                 ("controller", "supervisor", "probe_after_demonstrated_length"): False,
+                 ("controller", "supervisor", "intermediate_bound_factor"): 0.0}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"),
-                 ("controller", "probing", "unsigned_load"))
+                 ("controller", "probing", "unsigned_load"),
+                 ("controller", "supervisor", "probe_after_demonstrated_length"),
+                 ("controller", "supervisor", "intermediate_bound_factor"))
+# Read only by the primitives' controller: the DMP baselines' keys never hold them.
+_PRIMITIVES_ONLY = (("controller", "supervisor", "probe_after_demonstrated_length"),
+                    ("controller", "supervisor", "intermediate_bound_factor"))
 
 
 def key_dict(experiment: dict):
     """The experiment dict that goes into a row's key (see _ADDED_FIELDS)."""
     out = copy.deepcopy(experiment)
     forward = out.get("direction") == "forward"
+    dmp = out.get("method") in ("dmp", "dmp_admittance")
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:
             parent = parent.get(name, {})
-        if parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY:
+        if (parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY
+                or dmp and path in _PRIMITIVES_ONLY):
             parent.pop(path[-1], None)
     return out
 

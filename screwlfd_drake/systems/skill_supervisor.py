@@ -49,6 +49,7 @@ class Phase(NamedTuple):
     mark: float = math.nan       # when the forward DMP was first seen done
     searched: bool = False       # the spiral search has run
     restart: bool = False        # this handover starts a primitive after another or the spiral
+    probing: bool = True         # reverse: release probing is on (see probe_from)
 
     def __deepcopy__(self, memo):
         # Drake clones abstract state by deepcopy twice a tick; an immutable
@@ -105,7 +106,12 @@ class SkillSupervisor(LeafSystem):
     listed in `unload` (the controller lists the rotations) before the last
     that stalls goes UNLOAD first (a new epoch of the same primitive;
     progress_enable UNLOAD: it backs off its axial load) until progress
-    settles or unload_timeout_s, then on to the next. With regrasp enabled, a primitive whose
+    settles or unload_timeout_s, then on to the next. A reversed primitive k
+    listed in `probe_from` {k: length} is probed for release only once its
+    |theta_measured| has reached that length, its demonstrated motion undone;
+    one listed in `bounds` {k: length} ends as released (on to the next, or
+    RELEASED) once its |theta_measured| reaches that (decisions E20). With
+    regrasp enabled, a primitive whose
     rotation passes trigger_rotation_rad goes REGRASP_OPEN -> REGRASP_ROTATE
     (rewinds rotate_back_rad about the axis) -> REGRASP_CLOSE -> the same
     primitive again from the new pose. From any mode: SAFE_HOLD on abort,
@@ -132,7 +138,8 @@ class SkillSupervisor(LeafSystem):
 
     def __init__(self, direction, n_primitives, needs_alignment=False, regrasp=RegraspConfig(),
                  config=SupervisorConfig(), period_s=1e-3, free_space=True, early_stall_theta=None,
-                 early_stall_fallback=EarlyStallFallback.SPIRAL, unload=()):
+                 early_stall_fallback=EarlyStallFallback.SPIRAL, unload=(), probe_from=None,
+                 bounds=None):
         super().__init__()
         if direction not in ("forward", "reverse"):
             raise ValueError(f"direction must be 'forward' or 'reverse', not {direction!r}")
@@ -145,6 +152,10 @@ class SkillSupervisor(LeafSystem):
         self._early_stall = None if early_stall_theta is None else float(early_stall_theta)
         self._fallback = EarlyStallFallback(early_stall_fallback)
         self._unload = frozenset(int(i) for i in unload) if config.unload_after_stall else frozenset()
+        self._probe_from = {} if self._forward or not probe_from else {
+            int(k): float(v) for k, v in dict(probe_from).items()}
+        self._bounds = {} if self._forward or not bounds else {
+            int(k): float(v) for k, v in dict(bounds).items()}
         self._regrasp = regrasp
         self._config = config
         self._inputs = {name: self.DeclareVectorInputPort(name, 1) for name in (
@@ -159,7 +170,8 @@ class SkillSupervisor(LeafSystem):
             "progress_enable": lambda ph: (
                 ProgressMode.DRIVE if ph.mode == SkillMode.PRIMITIVE
                 else ProgressMode.UNLOAD if ph.mode == SkillMode.UNLOAD else ProgressMode.FROZEN),
-            "probe_enable": lambda ph: ph.mode == SkillMode.PRIMITIVE and not self._forward,
+            "probe_enable": lambda ph: (ph.mode == SkillMode.PRIMITIVE and not self._forward
+                                        and ph.probing),
             "spiral_enable": lambda ph: ph.mode == SkillMode.SPIRAL_SEARCH,
             "dmp_enable": lambda ph: ph.mode in (SkillMode.FREE_SPACE, SkillMode.REVERSE_DMP),
             "admittance_mode": lambda ph: (
@@ -212,7 +224,8 @@ class SkillSupervisor(LeafSystem):
                      rewind=ph.rewind, pending_rewind=ph.rewind if keeps_rewind else 0.0,
                      end_reason=reason, searched=ph.searched or mode == SkillMode.SPIRAL_SEARCH,
                      restart=primitive and (ph.mode == SkillMode.SPIRAL_SEARCH
-                                            or ph.mode in _EPOCH_MODES and index != ph.index))
+                                            or ph.mode in _EPOCH_MODES and index != ph.index),
+                     probing=not (mode == SkillMode.PRIMITIVE and index in self._probe_from))
 
     def _next(self, ph, context, t):
         """The next Phase, or None to stay."""
@@ -276,7 +289,12 @@ class SkillSupervisor(LeafSystem):
             return self._enter(ph, t, SkillMode.REGRASP_OPEN)
         last = ph.index == self._n - 1
         stalled = self._on(context, "progress_done")
-        if not self._forward and self._on(context, "released"):
+        if not ph.probing and ph.index in self._probe_from and (
+                abs(self._value(context, "theta_measured")) >= self._probe_from[ph.index]):
+            return ph._replace(probing=True)
+        bound = self._bounds.get(ph.index)
+        if not self._forward and (self._on(context, "released") or bound is not None and abs(
+                self._value(context, "theta_measured")) >= bound):
             if last:
                 return self._enter(ph, t, SkillMode.RELEASED)
             return self._enter(ph, t, SkillMode.PRIMITIVE, index=ph.index + 1)

@@ -16,10 +16,11 @@ FLAGS = ("contact", "spiral_status", "progress_done", "released", "abort", "dmp_
 class Harness:
     def __init__(self, direction="forward", n=2, align=False, regrasp=RegraspConfig(),
                  config=SupervisorConfig(), free_space=True, early_stall_theta=None,
-                 fallback=EarlyStallFallback.SPIRAL, unload=()):
+                 fallback=EarlyStallFallback.SPIRAL, unload=(), probe_from=None, bounds=None):
         self.system = SkillSupervisor(direction, n, align, regrasp, config, free_space=free_space,
                                       early_stall_theta=early_stall_theta,
-                                      early_stall_fallback=fallback, unload=unload)
+                                      early_stall_fallback=fallback, unload=unload,
+                                      probe_from=probe_from, bounds=bounds)
         self.simulator, self.context = simulator_for(self.system)
         for name in FLAGS:
             self.set(name, 0.0)
@@ -375,3 +376,51 @@ def test_a_regrasp_restart_of_the_same_primitive_keeps_the_admittance():
             break
     assert h.mode() == SkillMode.PRIMITIVE
     assert AdmittanceMode.RESET not in modes
+
+
+def test_a_reversed_primitive_is_probed_only_once_it_has_undone_its_demonstrated_motion():
+    h = Harness("reverse", n=2, probe_from={0: 0.02, 1: 0.3})
+    h.tick()
+    assert h.mode() == SkillMode.PRIMITIVE and h.out("probe_enable") == 0.0
+    h.set("theta_measured", -0.0199)      # |theta| counts
+    h.tick(3)
+    assert h.out("probe_enable") == 0.0
+    h.set("theta_measured", -0.0201)
+    h.tick()
+    assert h.out("probe_enable") == 1.0 and h.mode() == SkillMode.PRIMITIVE
+    h.pulse("released")
+    # The next primitive starts unprobed, whatever theta the last one left.
+    assert (h.mode(), h.out("primitive_index"), h.out("probe_enable")) == (SkillMode.PRIMITIVE, 1, 0.0)
+    h.set("theta_measured", 0.0)
+    h.tick(2)
+    assert h.out("probe_enable") == 0.0
+    h.set("theta_measured", 0.31)
+    h.tick()
+    assert h.out("probe_enable") == 1.0
+
+
+def test_a_primitive_without_a_length_is_probed_from_its_start():
+    h = Harness("reverse", n=2, probe_from={1: 0.3})
+    h.tick()
+    assert h.out("probe_enable") == 1.0
+    h = Harness("forward", n=2, free_space=False, probe_from={0: 0.0})
+    h.tick(3)
+    assert h.out("probe_enable") == 0.0
+
+
+def test_a_bounded_reversed_primitive_ends_as_released_at_its_bound():
+    h = Harness("reverse", n=3, bounds={1: 0.5})
+    h.tick(2)
+    h.set("theta_measured", 9.0)          # the first primitive is not bounded
+    h.tick(3)
+    assert h.out("primitive_index") == 0
+    h.pulse("released")
+    h.set("theta_measured", 0.0)
+    h.tick(2)
+    assert h.out("primitive_index") == 1
+    h.set("theta_measured", -0.49)
+    h.tick(3)
+    assert h.out("primitive_index") == 1
+    h.set("theta_measured", -0.51)
+    h.tick()
+    assert (h.mode(), h.out("primitive_index")) == (SkillMode.PRIMITIVE, 2)
