@@ -17,25 +17,17 @@ from screwlfd_drake.trial.run import run_trial
 from tests.trial_helpers import check, experiment
 
 
-REVERSE_08 = pytest.mark.xfail(strict=True, reason=(
-    "measured at c6d46f0: the release test misses the free cell during the reversed "
-    "turn, which runs on to 91.5 deg (20.7 demonstrated) and hits 25.5 N at 9.86 s; "
-    "with either the cut's end speed (L11) or the unsigned release load (E18) off "
-    "it completes (12.8 s): the turn's release is a matter of probe timing "
-    "(docs/progress.md, fourth session)"))
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("direction, unfinished", [  # 0.8 keeps part of the seating move
-    ("forward", 1.0), ("reverse", 1.0), ("forward", 0.8),
-    pytest.param("reverse", 0.8, marks=REVERSE_08)])
+    ("forward", 1.0), ("reverse", 1.0), ("forward", 0.8), ("reverse", 0.8)])
 def test_battery_trial(direction, unfinished):
     result = run_trial(experiment("battery", direction, unfinished))
     # Progress past the demonstrated end is the forward skill's requirement
-    # (issue 5). The reverse skill's last primitive ends at release, not at a
-    # length: from the 0.8 demonstration the slide back lifts the cell clear
-    # after 18 of its demonstrated 27 mm, as the tilt before it went further
-    # (56 deg) than demonstrated (16 deg).
+    # (issue 5). The reverse skill's last primitive ends at release, probed
+    # only once it has undone its demonstrated length; the turn before it
+    # ends at twice its demonstrated length (decisions E20): from the 0.8
+    # cut, 13.4 s at seed 1 (before E20 the turn ran on to 91.5 deg and hit
+    # 25.5 N).
     check(result, unfinished if direction == "forward" else 1.0)
 
 
