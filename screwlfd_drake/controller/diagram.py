@@ -180,6 +180,9 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         primitives, config.load_translation, config.load_screw, config.progress, dt,
         probe_filter_s=0.0 if forward else config.probing.wrench_filter_s,
         probe_unsigned=not forward and config.probing.unsigned_load))
+    if config.progress.measured_window_stall:
+        b.Connect(generator.GetOutputPort("theta_measured"),
+                  progress.GetInputPort("theta_measured"))
     selector = add("pose_selector", PoseSelector(_SELECTOR_NAMES, dt))
     admittance = add("cartesian_admittance", CartesianAdmittance(config.admittance_6d, dt))
 

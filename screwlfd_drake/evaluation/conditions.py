@@ -123,6 +123,7 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("controller", "progress", "window_stall_s"): 0.0,
                  ("controller", "progress", "window_stall_speed_fraction"):
                      ProgressAdmittanceConfig().window_stall_speed_fraction,
+                 ("controller", "progress", "measured_window_stall"): False,
                  # Rows before them merged a cut's begun motion into the one
                  # before it and fitted a small rotation in place as a
                  # translation (docs/decisions.md L11).

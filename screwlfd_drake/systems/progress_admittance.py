@@ -54,6 +54,7 @@ class ProgressAdmittance(LeafSystem):
     - primitive_index
     - primitive_epoch
     - enable
+    - theta_measured (with measured_window_stall)
     output_ports:
     - theta
     - theta_dot
@@ -80,7 +81,10 @@ class ProgressAdmittance(LeafSystem):
       the nominal speed for termination_duration_s, or once theta has advanced
       less than window_stall_speed_fraction x nominal x window_stall_s over the
       last window_stall_s of enabled ticks (sampled every 10 ms; a bounce at
-      a hard stop keeps resetting the first rule); latched until restart.
+      a hard stop keeps resetting the first rule), or, with the config's
+      measured_window_stall, once theta_measured (the generator's, from the
+      measured pose) has advanced less than that (from its value 10 ms into
+      the epoch); latched until restart.
     - load: the scalar load L of the last tick (see `wrench.scalar_load`).
     - probe_load: L of the wrench low-passed with time constant
       probe_filter_s (first order, restarted at the current wrench on every
@@ -127,6 +131,7 @@ class ProgressAdmittance(LeafSystem):
         self._window_advance = [config.window_stall_speed_fraction * speed
                                 * self._window_slots * self._checkpoint_ticks * period_s
                                 for speed in self._speed]
+        self._measured = config.measured_window_stall and self._window_slots > 0
 
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._axis = self.DeclareVectorInputPort("axis_E", 6)
@@ -149,8 +154,11 @@ class ProgressAdmittance(LeafSystem):
             self._probe_load = self.DeclareDiscreteState(1)
             self.DeclareStateOutputPort("probe_load", self._probe_load)
         if self._window_slots > 0:
-            # [enabled ticks since the epoch, theta at checkpoints (ring)]
-            self._window = self.DeclareDiscreteState(1 + self._window_slots)
+            # [enabled ticks since the epoch, theta at checkpoints (ring)
+            # (, theta_measured at checkpoints (ring))]
+            self._window = self.DeclareDiscreteState(1 + self._window_slots * (1 + self._measured))
+        if self._measured:
+            self._theta_measured = self.DeclareVectorInputPort("theta_measured", 1)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
@@ -167,7 +175,7 @@ class ProgressAdmittance(LeafSystem):
                 state.set_value(self._wrench_filtered, self._wrench.Eval(context))
                 state.get_mutable_vector(self._probe_load).SetAtIndex(0, 0.0)
             if self._window_slots > 0:
-                state.set_value(self._window, np.zeros(1 + self._window_slots))
+                state.set_value(self._window, np.zeros(1 + self._window_slots * (1 + self._measured)))
             return
         mode = self._enable.Eval(context)[0]
         if internal.epoch < 0 or mode == _FROZEN:
@@ -211,7 +219,14 @@ class ProgressAdmittance(LeafSystem):
         if rest:
             return False
         slot = 1 + checkpoint % self._window_slots
-        stalled = (checkpoint >= self._window_slots
-                   and theta - window.GetAtIndex(slot) < self._window_advance[i])
+        full = checkpoint >= self._window_slots
+        stalled = full and theta - window.GetAtIndex(slot) < self._window_advance[i]
         window.SetAtIndex(slot, theta)
+        if self._measured:
+            measured = self._theta_measured.Eval(context)[0]
+            m = slot + self._window_slots
+            stalled = stalled or full and measured - window.GetAtIndex(m) < self._window_advance[i]
+            window.SetAtIndex(m, measured)
+            if checkpoint == 1:   # the reference of the first full window
+                window.SetAtIndex(1 + self._window_slots, measured)
         return stalled

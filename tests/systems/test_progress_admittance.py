@@ -240,3 +240,30 @@ def test_the_window_restarts_with_the_epoch_and_skips_disabled_ticks():
     assert value(system, context, "done") == 0.0
     advance_ticks(simulator, 20)
     assert value(system, context, "done") == 1.0
+
+
+def _measured_stall(follow):
+    """Free motion (no load) with the measured-progress window rule; the measured
+    progress follows the commanded one (follow) or stays frozen after 0.5 s."""
+    config = ProgressAdmittanceConfig(measured_window_stall=True)
+    system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, config)
+    simulator, context = simulator_for(system)
+    for name, v in (("wrench_E", wrench((0, 0, 0), (0, 0, 0))), ("axis_E", [0, 0, 1, 0, 0, 0]),
+                    ("primitive_index", [0]), ("primitive_epoch", [1]), ("enable", [1]),
+                    ("theta_measured", [0.0])):
+        system.GetInputPort(name).FixValue(context, v)
+    done_at = None
+    for tick in range(3000):
+        theta = value(system, context, "theta")
+        measured = theta - 0.0005 if follow or tick < 500 else measured
+        system.GetInputPort("theta_measured").FixValue(context, [measured])
+        advance_ticks(simulator, 1)
+        if done_at is None and value(system, context, "done") == 1.0:
+            done_at = tick
+    return done_at
+
+
+def test_measured_progress_that_does_not_follow_is_a_stall():
+    assert _measured_stall(follow=True) is None      # free motion never ends
+    done_at = _measured_stall(follow=False)           # frozen from 0.5 s: one window later
+    assert done_at is not None and 1400 <= done_at <= 1600
