@@ -48,7 +48,11 @@ def resumed(tmp_path_factory):
     rows = out / "trials.jsonl"
     command = [sys.executable, "-c", "import sys; from screwlfd_drake.cli import main; "
                f"sys.exit(main(['evaluate', {str(sweep)!r}, '-o', {str(out)!r}]))"]
-    proc = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    # A background job of a shell without job control has SIGINT ignored, and
+    # a child inherits it (then Python raises no KeyboardInterrupt): the
+    # sweep gets Ctrl-C's default, whatever started pytest.
+    proc = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     while not lines(rows) and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.1)
