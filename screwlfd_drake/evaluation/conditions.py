@@ -27,6 +27,7 @@ from screwlfd_drake.controller.config import (AdaptationConfig, ControllerConfig
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
+from screwlfd_drake.trial.scenario import DMP_METHODS
 
 _FIELDS = ("name", "station", "controller", "learning", "fixture_error_scale")
 _SECTIONS = {"station": StationConfig, "controller": ControllerConfig, "learning": LearningConfig}
@@ -150,7 +151,7 @@ def key_dict(experiment: dict):
     """The experiment dict that goes into a row's key (see _ADDED_FIELDS)."""
     out = copy.deepcopy(experiment)
     forward = out.get("direction") == "forward"
-    dmp = out.get("method") in ("dmp", "dmp_admittance")
+    dmp = out.get("method") in DMP_METHODS
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:

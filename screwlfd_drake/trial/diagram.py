@@ -25,14 +25,14 @@ from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
 from screwlfd_drake.station.make_station import Station, make_station
 from screwlfd_drake.systems.pose_to_vector import PoseToVector
 from screwlfd_drake.tasks import make_task
-from screwlfd_drake.trial.scenario import Experiment
+from screwlfd_drake.trial.scenario import DMP_METHODS, Experiment
 
 LOGGED_CONTROLLER_PORTS = ("theta", "mode", "primitive_index")
 
 
 def build_method_controller(skill, e: Experiment):
     """The controller Diagram of the experiment's method and direction."""
-    if e.method in ("dmp", "dmp_admittance"):
+    if e.method in DMP_METHODS:
         if skill.provenance.get("method") != e.method:
             raise UserError(f"method {e.method}: needs a skill learned for it "
                             "(learn_experiment_skill), not one learned for "

@@ -38,6 +38,8 @@ from screwlfd_drake.tasks import ALL_TASK_NAMES
 
 DIRECTIONS = ("forward", "reverse")
 METHODS = ("ours", "dmp", "dmp_admittance", "dmp_twist_admittance")
+# The methods that replay a whole-demonstration DMP (no primitives, no release probing).
+DMP_METHODS = ("dmp", "dmp_admittance")
 
 
 @dataclass

@@ -31,7 +31,7 @@ from screwlfd_drake.learning.skill import learn
 from screwlfd_drake.learning.retarget import retarget
 from screwlfd_drake.tasks import demonstrated_task, make_task
 from screwlfd_drake.teacher.cache import teacher_demonstration_path
-from screwlfd_drake.trial.scenario import Experiment, resolve
+from screwlfd_drake.trial.scenario import DMP_METHODS, Experiment, resolve
 
 
 def demonstration_path(e: Experiment):
@@ -59,7 +59,7 @@ def learn_experiment_skill(e: Experiment, demo=None, return_trace=False):
                                     needs_alignment=False)
     if e.method == "dmp_twist_admittance":
         skill = twist_skill(skill, trace)
-    elif e.method in ("dmp", "dmp_admittance"):
+    elif e.method in DMP_METHODS:
         skill = dataclasses.replace(skill, forward_dmp=learn_whole_dmp(trace, "forward"),
                                     reverse_dmp=learn_whole_dmp(trace, "reverse"))
     if demonstrated_task(e.task) != e.task:
