@@ -1,3 +1,4 @@
+# (Run at 07064bd, when the option also acted forward; since decisions E22 it is on by default and read in reverse only.)
 # The development checks (dev_check.yaml and dev_check_unfinished.yaml, teachers
 # 1 and 3, fixture seeds 1-2) with the optional stall on measured progress
 # (controller.progress.measured_window_stall, decisions E21): 48 trials. Run with:

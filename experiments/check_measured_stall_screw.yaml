@@ -1,3 +1,4 @@
+# (Run at 07064bd, when the option also acted forward; since decisions E22 it is on by default and read in reverse only.)
 # The screw with the optional stall on measured progress (decisions E21):
 # complete and 0.6 cut, forward and reverse, bundled teacher 0, fixture seed 1
 # (4 trials, ~10 min on 2 workers). Run with:

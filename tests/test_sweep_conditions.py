@@ -65,6 +65,7 @@ def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatc
         e.controller.probing.unsigned_load = False
         e.controller.supervisor.probe_after_demonstrated_length = False
         e.controller.supervisor.intermediate_bound_factor = 0.0
+        e.controller.progress.measured_window_stall = False
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)

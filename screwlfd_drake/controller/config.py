@@ -75,12 +75,13 @@ class ProgressAdmittanceConfig:
     # is still dying out, which the per-tick rule ends as before.
     window_stall_s: float = 1.0
     window_stall_speed_fraction: float = 0.05
-    # Ours, off until measured across the tasks: the window rule also reads
-    # the measured progress, so commanded progress the arm does not follow
-    # (DiffIK stuck at the battery's reversed turn at 70 deg, the measured
-    # progress frozen for 25 s while the commanded ran on at 68 % of
-    # nominal) is a stall too.
-    measured_window_stall: bool = False
+    # Ours, read in reverse only (decisions E21, E22): the window rule also
+    # reads the measured progress, so commanded progress the arm does not
+    # follow (DiffIK stuck at the battery's reversed turn at 70 deg, the
+    # measured progress frozen for 25 s while the commanded ran on at 68 %
+    # of nominal) is a stall too. A reversed primitive ends on release or
+    # stall, and a release test cannot pass while the arm is stuck.
+    measured_window_stall: bool = True
 
 
 @dataclass

@@ -176,11 +176,13 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
     adapt = config.adaptation.enabled
     generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
+    measured_stall = not forward and config.progress.measured_window_stall
     progress = add("progress_admittance", ProgressAdmittance(
         primitives, config.load_translation, config.load_screw, config.progress, dt,
         probe_filter_s=0.0 if forward else config.probing.wrench_filter_s,
-        probe_unsigned=not forward and config.probing.unsigned_load))
-    if config.progress.measured_window_stall:
+        probe_unsigned=not forward and config.probing.unsigned_load,
+        measured_stall=measured_stall))
+    if measured_stall:
         b.Connect(generator.GetOutputPort("theta_measured"),
                   progress.GetInputPort("theta_measured"))
     selector = add("pose_selector", PoseSelector(_SELECTOR_NAMES, dt))

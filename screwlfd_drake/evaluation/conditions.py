@@ -141,10 +141,12 @@ _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"),
                  ("controller", "probing", "unsigned_load"),
                  ("controller", "supervisor", "probe_after_demonstrated_length"),
-                 ("controller", "supervisor", "intermediate_bound_factor"))
+                 ("controller", "supervisor", "intermediate_bound_factor"),
+                 ("controller", "progress", "measured_window_stall"))
 # Read only by the primitives' controller: the DMP baselines' keys never hold them.
 _PRIMITIVES_ONLY = (("controller", "supervisor", "probe_after_demonstrated_length"),
-                    ("controller", "supervisor", "intermediate_bound_factor"))
+                    ("controller", "supervisor", "intermediate_bound_factor"),
+                    ("controller", "progress", "measured_window_stall"))
 
 
 def key_dict(experiment: dict):

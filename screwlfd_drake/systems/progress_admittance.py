@@ -54,7 +54,7 @@ class ProgressAdmittance(LeafSystem):
     - primitive_index
     - primitive_epoch
     - enable
-    - theta_measured (with measured_window_stall)
+    - theta_measured (with measured_stall)
     output_ports:
     - theta
     - theta_dot
@@ -81,10 +81,11 @@ class ProgressAdmittance(LeafSystem):
       the nominal speed for termination_duration_s, or once theta has advanced
       less than window_stall_speed_fraction x nominal x window_stall_s over the
       last window_stall_s of enabled ticks (sampled every 10 ms; a bounce at
-      a hard stop keeps resetting the first rule), or, with the config's
-      measured_window_stall, once theta_measured (the generator's, from the
-      measured pose) has advanced less than that (from its value 10 ms into
-      the epoch); latched until restart.
+      a hard stop keeps resetting the first rule), or, with measured_stall
+      (the controller's measured_window_stall, in reverse), once
+      theta_measured (the generator's, from the measured pose) has advanced
+      less than that (from its value 10 ms into the epoch); latched until
+      restart.
     - load: the scalar load L of the last tick (see `wrench.scalar_load`).
     - probe_load: L of the wrench low-passed with time constant
       probe_filter_s (first order, restarted at the current wrench on every
@@ -104,7 +105,7 @@ class ProgressAdmittance(LeafSystem):
 
     def __init__(self, primitives, load_translation=LoadWeights(), load_screw=LoadWeights(),
                  config=ProgressAdmittanceConfig(), period_s=1e-3, probe_filter_s=0.0,
-                 probe_unsigned=False):
+                 probe_unsigned=False, measured_stall=False):
         super().__init__()
         if not primitives:
             raise ValueError("ProgressAdmittance needs at least one primitive")
@@ -131,7 +132,7 @@ class ProgressAdmittance(LeafSystem):
         self._window_advance = [config.window_stall_speed_fraction * speed
                                 * self._window_slots * self._checkpoint_ticks * period_s
                                 for speed in self._speed]
-        self._measured = config.measured_window_stall and self._window_slots > 0
+        self._measured = measured_stall and self._window_slots > 0
 
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._axis = self.DeclareVectorInputPort("axis_E", 6)

@@ -274,3 +274,17 @@ def test_insertion_direction_is_the_first_primitive_only_near_the_tool_axis():
     # A slide across the tool's axis (the battery's) is no insertion: keep the tool.
     assert insertion_direction_W(_ContactSkill((1.0, 0.0, 0.0))) is None
     assert insertion_direction_W(_ContactSkill((0.0, 0.0, -1.0))) is None
+
+
+def test_measured_progress_stall_is_read_in_reverse_only():
+    """decisions E22: the progress admittance reads the measured progress in
+    reverse (it has the input, and a Diagram must connect it); forward never."""
+    config = controller_config_for_task("peg")
+    assert config.progress.measured_window_stall
+
+    def reads_measured(direction, primitives):
+        controller = build_controller(direction, primitives, LineDmp((0, 0, -0.02), 2.0), config)
+        return controller.GetSubsystemByName("progress_admittance").HasInputPort("theta_measured")
+
+    assert reads_measured("reverse", [INSERT.reversed()])
+    assert not reads_measured("forward", [INSERT])

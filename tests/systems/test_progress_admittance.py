@@ -245,8 +245,8 @@ def test_the_window_restarts_with_the_epoch_and_skips_disabled_ticks():
 def _measured_stall(follow):
     """Free motion (no load) with the measured-progress window rule; the measured
     progress follows the commanded one (follow) or stays frozen after 0.5 s."""
-    config = ProgressAdmittanceConfig(measured_window_stall=True)
-    system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, config)
+    system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, ProgressAdmittanceConfig(),
+                                measured_stall=True)
     simulator, context = simulator_for(system)
     for name, v in (("wrench_E", wrench((0, 0, 0), (0, 0, 0))), ("axis_E", [0, 0, 1, 0, 0, 0]),
                     ("primitive_index", [0]), ("primitive_epoch", [1]), ("enable", [1]),
