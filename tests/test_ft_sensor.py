@@ -174,3 +174,19 @@ def test_the_tare_window_draws_its_own_noise():
     other = build_sim_station(PayloadTask(), config=config, ft_noise_stream=1)
     assert isinstance(other.ft_sensor, FtSensor)
     assert not np.allclose(station.ft_sensor.noise(3), other.ft_sensor.noise(3))
+
+
+def test_a_task_started_in_contact_tares_with_the_hand_open():
+    """decisions S7: the pre-inserted screw rests in its thread, so a tare with
+    the hand closed on it absorbs the share of its weight the thread carries
+    (read as load once it comes free); with the hand open the ideal sensor's
+    tare is ~0."""
+    from screwlfd_drake.station.tare import measure_simulated_tare
+    from screwlfd_drake.tasks.screw import ScrewTask
+    task = ScrewTask()
+    X_WO = task.default_object_pose()
+    config = StationConfig(ft_sensor=FtSensorConfig(tare_hand_open_in_contact=False))
+    closed = measure_simulated_tare(ScrewTask(), X_WO, config)
+    assert abs(closed.bias[5]) > 0.02          # N, part of the 7.4 g screw's weight
+    opened = measure_simulated_tare(task, X_WO, StationConfig())
+    assert np.abs(opened.bias).max() < 1e-3

@@ -39,13 +39,11 @@ def _load(tmp_path, text):
 
 
 def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatch):
-    # report/paper_tables ran before controller.probing.wrench_filter_s,
-    # controller.progress.window_stall_s, controller.supervisor.unload_after_stall
-    # and learning.alignment_min_motion_after_m existed, nor the L11, L12 and
-    # E18 switches (all off then) (the release test read
-    # the raw load, = 0; no window stall rule, = 0; no unload; the alignment
-    # check's after-window floor was 0.2 mm, <= 0): at those values every row
-    # keeps its key; at today's defaults (0.05 s, 1 s) a rerun runs them again.
+    # report/paper_tables ran at 9a448ea, before the measured-progress stall
+    # was on in reverse (decisions E22) and before the screws were tared with
+    # the hand open (S7): at those values every row keeps its key; at today's
+    # defaults the reverse rows of the methods that run primitives (ours,
+    # the twist baseline) and every screw row are keyed again.
     rows = [json.loads(line) for line in
             (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
@@ -54,25 +52,17 @@ def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatc
 
     def as_run(task, direction):
         e = copy.deepcopy(original(task, direction))
-        e.controller.probing.wrench_filter_s = 0.0
-        e.controller.progress.window_stall_s = 0.0
-        e.controller.supervisor.unload_after_stall = False
-        e.learning.alignment_min_motion_after_m = 0.0
-        e.learning.segmentation.keep_begun_end = False
-        e.learning.screw_fit.translation_by_resolution = False
-        e.learning.begun_end_speed = False
-        e.learning.cut_in_free_slide = False
-        e.controller.probing.unsigned_load = False
-        e.controller.supervisor.probe_after_demonstrated_length = False
-        e.controller.supervisor.intermediate_bound_factor = 0.0
         e.controller.progress.measured_window_stall = False
+        e.station.ft_sensor.tare_hand_open_in_contact = False
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)
     jobs, _ = plan(sweep, [])
     keys = {j.key for j in jobs}
-    assert rows and all(r["key"] in keys for r in rows)
-    assert not today & {r["key"] for r in rows}
+    assert len(rows) == 320 and all(r["key"] in keys for r in rows)
+    primitives = ("ours", "dmp_twist_admittance")
+    assert all((r["key"] in today) == (r["task"] != "screw" and (
+        r["direction"] == "forward" or r["method"] not in primitives)) for r in rows)
     assert all("condition" not in base_row(j) for j in jobs[:3])
 
 
@@ -179,3 +169,10 @@ def test_the_robustness_report_counts_limits_passed_without_the_hold(tmp_path):
     assert "| noisy | ours | peg | forward | unfinished | 1 | completed | 1.15 |" in md
     assert files["robustness.png"][0][:4] == b"\x89PNG"
     assert "# Condition wide" in files["trials.md"][0]
+
+
+def test_a_contact_start_field_enters_only_the_screws_keys():
+    field = {"station": {"ft_sensor": {"tare_hand_open_in_contact": True}}}
+    assert key_dict({"task": "peg", **copy.deepcopy(field)})["station"]["ft_sensor"] == {}
+    for task in ("screw", "novel_screw"):
+        assert key_dict({"task": task, **copy.deepcopy(field)}) == {"task": task, **field}

@@ -18,6 +18,7 @@ has rows and keys as before conditions existed (`key_dict`).
 
 import copy
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -27,6 +28,7 @@ from screwlfd_drake.controller.config import (AdaptationConfig, ControllerConfig
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
+from screwlfd_drake.tasks import make_task
 from screwlfd_drake.trial.scenario import DMP_METHODS
 
 _FIELDS = ("name", "station", "controller", "learning", "fixture_error_scale")
@@ -136,7 +138,9 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("controller", "probing", "unsigned_load"): False,
                  # Rows before it probed from the primitive's start (E20).
                  ("controller", "supervisor", "probe_after_demonstrated_length"): False,
-                 ("controller", "supervisor", "intermediate_bound_factor"): 0.0}
+                 ("controller", "supervisor", "intermediate_bound_factor"): 0.0,
+                 # Rows before it tared with the hand closed (S7).
+                 ("station", "ft_sensor", "tare_hand_open_in_contact"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"),
                  ("controller", "probing", "unsigned_load"),
@@ -149,17 +153,30 @@ _PRIMITIVES_ONLY = (("controller", "supervisor", "probe_after_demonstrated_lengt
                     ("controller", "progress", "measured_window_stall"))
 
 
+# Read only where the task starts in contact (the screws).
+_CONTACT_START_ONLY = (("station", "ft_sensor", "tare_hand_open_in_contact"),)
+
+
+@functools.lru_cache(maxsize=None)
+def _starts_in_contact(task):
+    try:
+        return bool(make_task(task).starts_in_contact)
+    except UserError:
+        return False
+
+
 def key_dict(experiment: dict):
     """The experiment dict that goes into a row's key (see _ADDED_FIELDS)."""
     out = copy.deepcopy(experiment)
     forward = out.get("direction") == "forward"
     dmp = out.get("method") in DMP_METHODS
+    free_start = not _starts_in_contact(out.get("task"))
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:
             parent = parent.get(name, {})
         if (parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY
-                or dmp and path in _PRIMITIVES_ONLY):
+                or dmp and path in _PRIMITIVES_ONLY or free_start and path in _CONTACT_START_ONLY):
             parent.pop(path[-1], None)
     return out
 

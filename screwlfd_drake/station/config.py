@@ -31,6 +31,13 @@ class FtSensorConfig:
     # Before each simulated trial the sensor is tared over this long, held
     # still at the forward start in free space (station/tare.py); 0: no tare.
     tare_window_s: float = 0.2
+    # Where the task starts in contact (the screw: pre-inserted), the object
+    # rests in the fixture, so with the hand closed on it the tare would also
+    # absorb the part of its weight the fixture carries (the M10 screw:
+    # 0.144 N, read as load once the screw comes free). So the tare there is
+    # taken with the hand open around it, as a user tares before grasping
+    # (decisions S7).
+    tare_hand_open_in_contact: bool = True
 
 
 @dataclass

@@ -86,11 +86,15 @@ def measure_simulated_tare(task, X_WO, config: StationConfig) -> Tare:
     s = station.diagram
     b.Connect(b.AddSystem(ConstantVectorSource(station.q0)).get_output_port(),
               s.GetInputPort("panda.position"))
-    b.Connect(b.AddSystem(ConstantVectorSource([1.0])).get_output_port(),
+    hand_open = task.starts_in_contact and config.ft_sensor.tare_hand_open_in_contact
+    b.Connect(b.AddSystem(ConstantVectorSource([0.0 if hand_open else 1.0])).get_output_port(),
               s.GetInputPort("hand.command"))
     period = config.time_step
     logger = LogVectorOutput(s.GetOutputPort("wrench_E_measured"), b, publish_period=period)
     simulator = make_simulator(b.Build(), station)
+    if hand_open:   # the object stays in the fixture; the sensor compensates the tool alone
+        root = simulator.get_mutable_context()
+        station.grasp.set_grasp(station.plant_context(root), None, root)
     # As a user waits for the arm to come to rest: the start state is not at
     # rest (the joint servo sags under the held load over ~0.2 s).
     simulator.AdvanceTo(SIMULATED_SETTLE_S)
