@@ -1,6 +1,7 @@
 """Full novel-object trials on the simulated station (slow): each task's skill
 learned from its ORIGINAL task's bundled demonstration (seed 0, complete),
-moved onto the novel fixture's nominal pose, run forward against the
+moved onto the novel fixture's nominal pose, run (forward, and the M10
+reverse) against the
 seeded fixture error of randomization seed 1 (experiments/novel_*.yaml).
 
 Known failures are marked `xfail(strict=True)` with the measured reason.
@@ -19,6 +20,10 @@ CASES = [
     # rule ends it (decisions E16): completed in 77.5 s and 78.3 s.
     ("novel_screw", "forward", None),
     ("novel_screw_pitch", "forward", None),
+    # The free M10 read the thread's share of its weight, absorbed by a
+    # closed-hand tare, as load, and was never released (decisions S7):
+    # completed in 189.9 s since.
+    ("novel_screw", "reverse", None),
 ]
 
 
