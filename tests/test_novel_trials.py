@@ -1,8 +1,8 @@
 """Full novel-object trials on the simulated station (slow): each task's skill
 learned from its ORIGINAL task's bundled demonstration (seed 0, complete),
 moved onto the novel fixture's nominal pose, run (forward, and the M10
-reverse) against the
-seeded fixture error of randomization seed 1 (experiments/novel_*.yaml).
+reverse) against the seeded fixture error of randomization seed 1
+(experiments/novel_*.yaml).
 
 Known failures are marked `xfail(strict=True)` with the measured reason.
 """
