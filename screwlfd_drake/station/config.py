@@ -29,7 +29,7 @@ class FtSensorConfig:
     compensate_grasped_object: bool = True
     seed: int = 0
     # Before each simulated trial the sensor is tared over this long, held
-    # still at the forward start in free space (station/tare.py); 0: no tare.
+    # still at the forward start (station/tare.py); 0: no tare.
     tare_window_s: float = 0.2
     # Where the task starts in contact (the screw: pre-inserted), the object
     # rests in the fixture, so with the hand closed on it the tare would also

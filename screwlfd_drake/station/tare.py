@@ -77,8 +77,10 @@ def measure_simulated_tare(task, X_WO, config: StationConfig) -> Tare:
     """The tare of a simulated trial: `task`'s station (a fresh task object,
     randomized as the trial's, fixture at X_WO) held still at the forward
     start, in free space with the object in the hand, for SIMULATED_SETTLE_S
-    and then over config.ft_sensor.tare_window_s. Its noise is drawn from its own stream,
-    as a real tare's samples are not the trial's."""
+    and then over config.ft_sensor.tare_window_s; a task that starts in
+    contact (the screw, in its thread) with the hand open instead, if
+    config.ft_sensor.tare_hand_open_in_contact (decisions S7). Its noise is
+    drawn from its own stream, as a real tare's samples are not the trial's."""
     from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
     window = config.ft_sensor.tare_window_s
     b = DiagramBuilder()
