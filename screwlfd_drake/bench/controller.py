@@ -5,8 +5,12 @@ plus the Cartesian-to-joint stage (DiffIK), is driven by a playback of that
 same demonstration's measured pose and wrench, so it passes through its real
 modes (free space, contact, primitives) without a plant. Each tick is one
 `AdvanceTo(t + 1 ms)`, timed from outside: this is what the same diagram
-would cost per control cycle on hardware.
+would cost per control cycle on hardware. The online screw adaptation
+(controller.adaptation, issue 13) is timed off and on, one after the other
+in the same run, on the peg's translations and on the screw's turns.
 """
+
+import dataclasses
 
 import time
 
@@ -20,7 +24,7 @@ from screwlfd_drake.controller.config import controller_config_for_task
 from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
 from screwlfd_drake.station.ik import solve_ik
 from screwlfd_drake.station.panda import Q_HOME, make_control_plant
-from screwlfd_drake.tasks import bundled_demonstration_path
+from screwlfd_drake.tasks import bundled_demonstration_path, make_task
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.learning.skill import learn
 from screwlfd_drake.systems.modes import SkillMode
@@ -60,12 +64,13 @@ class DemoPlayback(LeafSystem):
         output.SetFromVector(self._wrench[self._index(context)])
 
 
-def _tick_costs(demo, skill, task, seconds):
+def _tick_costs(demo, skill, task, seconds, adaptation=False):
 
     builder = DiagramBuilder()
     playback = builder.AddSystem(DemoPlayback(demo))
-    controller = builder.AddSystem(build_controller_for_skill(
-        skill, "forward", controller_config_for_task(task)))
+    config = controller_config_for_task(task)
+    config.adaptation = dataclasses.replace(config.adaptation, enabled=adaptation)
+    controller = builder.AddSystem(build_controller_for_skill(skill, "forward", config))
     plant, frame_E = make_control_plant()
     q0 = solve_ik(plant, frame_E, playback._poses[0], Q_HOME)
     stage, ik = make_pose_to_joint_stage(q0)
@@ -95,12 +100,17 @@ def _tick_costs(demo, skill, task, seconds):
     return costs, modes
 
 
+def _demo_and_skill(task, quick):
+    demo = load_demonstration(bundled_demonstration_path(task, 0))
+    skill = learn(demo)
+    length = demo.t[-1] - demo.t[0]
+    return demo, skill, min(3.0 if quick else length, length)
+
+
 def run(quick=False):
 
     task = "peg"
-    demo = load_demonstration(bundled_demonstration_path(task, 0))
-    skill = learn(demo)
-    seconds = min(3.0 if quick else demo.t[-1] - demo.t[0], demo.t[-1] - demo.t[0])
+    demo, skill, seconds = _demo_and_skill(task, quick)
     costs, modes = _tick_costs(demo, skill, task, seconds)
     us = 1e6 * costs
     rows = [("demonstration played back", f"{task}_0, {seconds:.1f} s = {len(us)} ticks"),
@@ -111,4 +121,31 @@ def run(quick=False):
         sel = us[modes == mode]
         rows.append((f"median in {SkillMode(mode).name} ({len(sel)} ticks)",
                      f"{np.median(sel):.0f} us"))
+    rows += _adaptation_rows(quick)
     return rows
+
+
+def _adaptation_rows(quick):
+    """Median and p99 per primitive tick with the adaptation off and on, and
+    their ratio: on the peg's translations and on the screw's turns."""
+    return _adaptation_rows_of("peg", quick) + _adaptation_rows_of("screw", quick)
+
+
+def _adaptation_rows_of(task, quick):
+    demo, skill, seconds = _demo_and_skill(task, quick)
+    if task == "peg" and quick:
+        seconds = demo.t[-1] - demo.t[0]   # its first 3 s are free space: no primitive
+    if make_task(task).starts_in_contact:   # as its trials run it (trial/skill_source.py)
+        skill = dataclasses.replace(skill, forward_dmp=None, needs_alignment=False)
+    off, on = (_primitive_ticks(demo, skill, task, seconds, a) for a in (False, True))
+    if not len(off) or not len(on):
+        return [(f"adaptation, {task}", "no primitive ticks played back")]
+    return [(f"adaptation off / on, {task} primitives ({len(on)} ticks), median",
+             f"{np.median(off):.0f} / {np.median(on):.0f} us (x{np.median(on) / np.median(off):.2f})"),
+            (f"adaptation off / on, {task} primitives, p99",
+             f"{np.percentile(off, 99):.0f} / {np.percentile(on, 99):.0f} us")]
+
+
+def _primitive_ticks(demo, skill, task, seconds, adaptation):
+    costs, modes = _tick_costs(demo, skill, task, seconds, adaptation)
+    return 1e6 * costs[modes == int(SkillMode.PRIMITIVE)]
