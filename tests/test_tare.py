@@ -4,6 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from pydrake.systems.primitives import ConstantVectorSource
 
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.station.config import StationConfig
@@ -27,6 +28,30 @@ def test_the_tare_measures_the_offset_and_removes_it():
     assert tare.samples >= 190 and tare.std.max() < 1e-9
     np.testing.assert_allclose(tared(config, tare).hardware.ft_bias, 0.0, atol=1e-9)
     assert "tared the F/T sensor over 200 ms" in str(tare)
+
+
+@pytest.mark.parametrize("hand_open", [False, True])
+def test_the_hardware_tare_holds_the_hand_as_asked(hand_open, monkeypatch):
+    from screwlfd_drake.station import tare as tare_module
+    sources = []
+
+    def recording_source(value):
+        sources.append(np.asarray(value, float))
+        return ConstantVectorSource(value)
+    monkeypatch.setattr(tare_module, "ConstantVectorSource", recording_source)
+    measure_tare(StationConfig(), Q_HOME, loopback=True, hand_open=hand_open)
+    (hand,) = [v for v in sources if v.shape == (1,)]
+    assert hand[0] == (0.0 if hand_open else 1.0)
+
+
+def test_only_a_task_that_starts_in_contact_tares_with_the_hand_open():
+    from screwlfd_drake.station.tare import tare_with_hand_open
+    from screwlfd_drake.tasks import make_task
+    config = StationConfig()
+    assert tare_with_hand_open(make_task("screw"), config)
+    assert not tare_with_hand_open(make_task("peg"), config)
+    config.ft_sensor.tare_hand_open_in_contact = False
+    assert not tare_with_hand_open(make_task("screw"), config)
 
 
 def test_a_stale_sensor_cannot_be_tared():

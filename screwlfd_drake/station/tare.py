@@ -1,7 +1,9 @@
 """Taring the wrist sensor before a trial, on the hardware station and in simulation.
 
 As users of real F/T sensors do: with the arm held still where the trial
-starts (in free space, the hand closed as the skill starts), the station's
+starts (in free space, the hand closed as the skill starts; a task that
+starts in contact, the pre-inserted screw, with the hand open around the
+object, decisions S7), the station's
 wrench_E_measured is averaged over `tare_window_s`; that mean, the sensor's
 offset plus whatever the tool-weight model missed (the held object's weight
 at this pose, too), is added to `ft_bias`, so the trial reads zero there.
@@ -44,9 +46,11 @@ class Tare:
                 f"torque [{', '.join(f'{x:.4f}' for x in t)}] N m removed")
 
 
-def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) -> Tare:
+def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False,
+                 hand_open=False) -> Tare:
     """The wrench the held-still station reads at joints `q0` (None: where the
-    driver reports the arm; see the module docstring)."""
+    driver reports the arm; see the module docstring), with the hand closed,
+    or open if `hand_open` (a task that starts in contact, decisions S7)."""
     from screwlfd_drake.station.make_station import initialize_hardware, make_station
     hw = config.hardware
     window = hw.tare_window_s
@@ -55,7 +59,7 @@ def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) ->
     s = station.diagram
     b.Connect(b.AddSystem(ConstantVectorSource(station.q0)).get_output_port(),
               s.GetInputPort("panda.position"))
-    b.Connect(b.AddSystem(ConstantVectorSource([1.0])).get_output_port(),
+    b.Connect(b.AddSystem(ConstantVectorSource([0.0 if hand_open else 1.0])).get_output_port(),
               s.GetInputPort("hand.command"))
     logger = LogVectorOutput(s.GetOutputPort("wrench_E_measured"), b, publish_period=1e-3)
     diagram = b.Build()
@@ -73,6 +77,11 @@ def measure_tare(config: StationConfig, q0=None, *, lcm=None, loopback=False) ->
                        "hardware.tare_window_s")
 
 
+def tare_with_hand_open(task, config: StationConfig) -> bool:
+    """Whether the trial of `task` tares with the hand open (decisions S7)."""
+    return bool(task.starts_in_contact and config.ft_sensor.tare_hand_open_in_contact)
+
+
 def measure_simulated_tare(task, X_WO, config: StationConfig) -> Tare:
     """The tare of a simulated trial: `task`'s station (a fresh task object,
     randomized as the trial's, fixture at X_WO) held still at the forward
@@ -88,7 +97,7 @@ def measure_simulated_tare(task, X_WO, config: StationConfig) -> Tare:
     s = station.diagram
     b.Connect(b.AddSystem(ConstantVectorSource(station.q0)).get_output_port(),
               s.GetInputPort("panda.position"))
-    hand_open = task.starts_in_contact and config.ft_sensor.tare_hand_open_in_contact
+    hand_open = tare_with_hand_open(task, config)
     b.Connect(b.AddSystem(ConstantVectorSource([0.0 if hand_open else 1.0])).get_output_port(),
               s.GetInputPort("hand.command"))
     period = config.time_step

@@ -167,11 +167,13 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
     import numpy as np
 
     from screwlfd_drake.station.make_station import initialize_hardware
-    from screwlfd_drake.station.tare import measure_tare, tared
+    from screwlfd_drake.station.tare import measure_tare, tare_with_hand_open, tared
+    from screwlfd_drake.tasks import make_task
     skill = skill if skill is not None else learn_experiment_skill(e)
     tare = None
     if e.station.hardware.tare_window_s > 0:
-        tare = measure_tare(e.station, q0, lcm=lcm, loopback=bool(loopback))
+        tare = measure_tare(e.station, q0, lcm=lcm, loopback=bool(loopback),
+                            hand_open=tare_with_hand_open(make_task(e.task), e.station))
         e = dataclasses.replace(e, station=tared(e.station, tare))
         q0 = tare.q0
         if progress:
