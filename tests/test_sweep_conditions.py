@@ -41,7 +41,8 @@ def _load(tmp_path, text):
 def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatch):
     # report/paper_tables ran at 9a448ea, before the measured-progress stall
     # was on in reverse (decisions E22) and before the screws were tared with
-    # the hand open (S7): at those values every row keeps its key; at today's
+    # the hand open (S7) and before the screws adapted online (E23): at those
+    # values every row keeps its key; at today's
     # defaults the reverse rows of the methods that run primitives (ours,
     # the twist baseline) and every screw row are keyed again.
     rows = [json.loads(line) for line in
@@ -54,6 +55,7 @@ def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatc
         e = copy.deepcopy(original(task, direction))
         e.controller.progress.measured_window_stall = False
         e.station.ft_sensor.tare_hand_open_in_contact = False
+        e.controller.adaptation.enabled = False
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)
@@ -176,3 +178,15 @@ def test_a_contact_start_field_enters_only_the_screws_keys():
     assert key_dict({"task": "peg", **copy.deepcopy(field)})["station"]["ft_sensor"] == {}
     for task in ("screw", "novel_screw"):
         assert key_dict({"task": task, **copy.deepcopy(field)}) == {"task": task, **field}
+
+
+def test_the_adaptation_is_on_for_the_screws_and_enters_only_ours_keys():
+    from screwlfd_drake.controller.config import controller_config_for_task
+    assert controller_config_for_task("screw").adaptation.enabled
+    assert controller_config_for_task("novel_screw_pitch").adaptation.enabled
+    assert not controller_config_for_task("peg").adaptation.enabled
+    on = {"controller": {"adaptation": {"enabled": True}}}
+    assert key_dict({"method": "ours", "task": "screw", **copy.deepcopy(on)})["controller"] == \
+        on["controller"]
+    for method in ("dmp", "dmp_admittance", "dmp_twist_admittance"):
+        assert key_dict({"method": method, "task": "screw", **copy.deepcopy(on)})["controller"] == {}

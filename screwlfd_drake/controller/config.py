@@ -196,7 +196,8 @@ class SupervisorConfig:
 
 @dataclass
 class AdaptationConfig:
-    """Ours, off by default: online re-estimation of the running primitive's screw.
+    """Ours: online re-estimation of the running primitive's screw; off by
+    default, on for the tasks that regrasp (controller_config_for_task, E23).
 
     systems/online_screw_adaptation.py fits the screw (axis, point, pitch) or
     translation direction to the measured motion of the primitive's
@@ -263,7 +264,8 @@ class ControllerConfig:
 
 
 def controller_config_for_task(task):
-    """ControllerConfig with the task's load weights, limits and regrasp flag.
+    """ControllerConfig with the task's load weights, limits, regrasp flag and
+    online adaptation (on for a task that regrasps, E23).
 
     `task`: a name of the task registry, or a Task. The translation
     primitives use the weights of the task's first wrench phase, the screw
@@ -277,4 +279,7 @@ def controller_config_for_task(task):
         load_screw=LoadWeights(*screw.weights),
         limits=WrenchLimits(**translation.limits),
         regrasp=RegraspConfig(enabled=task.regrasp),
+        # On where it was measured to help: the screws, turned over many
+        # rotations with regrasps (docs/decisions.md E23).
+        adaptation=AdaptationConfig(enabled=task.regrasp),
     )

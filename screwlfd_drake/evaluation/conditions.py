@@ -153,6 +153,9 @@ _PRIMITIVES_ONLY = (("controller", "supervisor", "probe_after_demonstrated_lengt
                     ("controller", "progress", "measured_window_stall"))
 
 
+# Ours alone: a baseline's controller never runs them (trial/diagram.py).
+_OURS_ONLY = (("controller", "adaptation"),)
+
 # Read only where the task starts in contact (the screws).
 _CONTACT_START_ONLY = (("station", "ft_sensor", "tare_hand_open_in_contact"),)
 
@@ -170,13 +173,15 @@ def key_dict(experiment: dict):
     out = copy.deepcopy(experiment)
     forward = out.get("direction") == "forward"
     dmp = out.get("method") in DMP_METHODS
+    baseline = out.get("method", "ours") != "ours"
     free_start = not _starts_in_contact(out.get("task"))
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:
             parent = parent.get(name, {})
         if (parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY
-                or dmp and path in _PRIMITIVES_ONLY or free_start and path in _CONTACT_START_ONLY):
+                or dmp and path in _PRIMITIVES_ONLY or free_start and path in _CONTACT_START_ONLY
+                or baseline and path in _OURS_ONLY):
             parent.pop(path[-1], None)
     return out
 

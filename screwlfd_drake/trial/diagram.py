@@ -12,6 +12,7 @@ estimate. Loggers sample pose, wrench, progress, mode and primitive index
 every `simulation.log_period_s`.
 """
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +40,11 @@ def build_method_controller(skill, e: Experiment):
                             f"{skill.provenance.get('method', 'ours')}")
         dmp = skill.forward_dmp if e.direction == "forward" else skill.reverse_dmp
         return build_dmp_controller(dmp, e.method == "dmp_admittance", e.controller)
-    return build_controller_for_skill(skill, e.direction, e.controller)
+    config = e.controller
+    if e.method != "ours":   # the online adaptation is ours: a baseline never runs it
+        config = dataclasses.replace(config, adaptation=dataclasses.replace(
+            config.adaptation, enabled=False))
+    return build_controller_for_skill(skill, e.direction, config)
 
 
 @dataclass

@@ -189,3 +189,16 @@ def test_off_builds_the_same_diagram_and_on_adds_one_system():
     assert off.num_input_ports() == on.num_input_ports()
     assert [off.get_output_port(i).get_name() for i in range(off.num_output_ports())] == \
         [on.get_output_port(i).get_name() for i in range(on.num_output_ports())]
+
+
+@pytest.mark.parametrize("method, adapted", [("ours", True), ("dmp_twist_admittance", False)])
+def test_only_ours_runs_the_adaptation_of_a_task_that_regrasps(method, adapted):
+    from screwlfd_drake.learning.skill import Skill
+    from screwlfd_drake.trial.diagram import build_method_controller
+    from screwlfd_drake.trial.scenario import make_experiment
+    primitives = [Primitive("screw", Z, np.zeros(3), H_DEMO, 2 * math.pi, 20.0)]
+    skill = Skill(None, None, np.zeros(3), np.array([1.0, 0, 0, 0]), False, 1.0, Z, primitives,
+                  1000.0, {"method": method})
+    e = make_experiment(task="screw", direction="reverse", method=method)
+    assert e.controller.adaptation.enabled   # the screw's default (decisions E23)
+    assert ("screw_adaptation" in _systems(build_method_controller(skill, e))) == adapted
