@@ -81,8 +81,7 @@ def test_kts_through_ruptures_matches_the_dynamic_programming_definition(seed):
             assert kts.change_points(X, penalty, m_max) == reference_change_points(X, penalty, m_max)
 
 
-def test_kts_at_4000_frames_is_fast_and_small():
-    import time
+def test_kts_at_4000_frames_is_exact_and_small():
     import tracemalloc
 
     rng = np.random.default_rng(3)
@@ -91,16 +90,13 @@ def test_kts_at_4000_frames_is_fast_and_small():
     X = X + 0.05 * rng.standard_normal(X.shape)
     kts.change_points(X[:50], 3.0, 30)  # import and warm-up
     tracemalloc.start()
-    t0 = time.perf_counter()
     starts = kts.change_points(X, 3.0, 30)
-    seconds = time.perf_counter() - t0
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert starts == list(range(0, 4000, 800))
+    # The O(n^2)-memory search this guards against took 15 s and far more
+    # memory; its speed is the bench's (`screwlfd bench`), not a test's.
     assert peak < 50e6
-    # About 0.1 s idle (the bench); the bound only catches an O(n^2)-memory
-    # search (15 s) on a loaded, shared machine.
-    assert seconds < 3.0
 
 
 def test_awe_needs_a_waypoint_at_a_corner_only():

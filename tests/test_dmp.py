@@ -127,17 +127,3 @@ def test_as_accurate_as_movement_primitives_cartesian_dmp():
     traj = smooth_synthetic()
     ours, peer = _ours(*traj, 30, 1), _peer(*traj, 30, 1)
     assert ours[2] <= peer[2] and ours[3] <= peer[3], (ours, peer)  # mm, deg RMS
-
-
-def test_one_step_is_a_few_microseconds(free_space):
-    import time
-
-    t, p, q, _ = free_space
-    dmp = CartesianDmp.learn(t, p, q)
-    s = dmp.initial_state()
-    t0 = time.perf_counter()
-    for _ in range(2000):
-        s = dmp.step(s, 0.001)
-    # About 10 us idle (the bench, against 155 us before); the margin is for
-    # a shared, loaded machine.
-    assert (time.perf_counter() - t0) / 2000 < 100e-6
