@@ -4,7 +4,6 @@ as the sensor's message) is recorded back as it was, and learns the same skill."
 
 import os
 import signal
-import threading
 
 import numpy as np
 import pytest
@@ -106,14 +105,22 @@ def test_cli_record_loopback_writes_the_file(tmp_path, capsys):
     assert "wrote" in capsys.readouterr().out
 
 
-def test_cli_record_ctrl_c_writes_what_was_recorded(tmp_path, capsys):
+def test_cli_record_ctrl_c_writes_what_was_recorded(tmp_path, capsys, monkeypatch):
+    # The real SIGINT, sent after 2000 polls of the stop flag (polled every
+    # step, about 1 s of station time): a 3 s wall-clock timer recorded too
+    # little on a loaded machine (287 samples).
+    from screwlfd_drake.station import recording
+    polls = {"n": 0}
+    poll = recording.StopOnInterrupt.__call__
+
+    def counting_poll(self):
+        polls["n"] += 1
+        if polls["n"] == 2000:
+            os.kill(os.getpid(), signal.SIGINT)
+        return poll(self)
+    monkeypatch.setattr(recording.StopOnInterrupt, "__call__", counting_poll)
     out = tmp_path / "taught.csv"
-    timer = threading.Timer(3.0, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        code = main(["record", str(out), "--hardware", "--loopback", "--duration", "600"])
-    finally:
-        timer.cancel()
+    code = main(["record", str(out), "--hardware", "--loopback", "--duration", "600"])
     assert code == 0
     assert "stopped by interrupt" in capsys.readouterr().out
     assert load_demonstration(out).num_samples >= 300
