@@ -1,0 +1,26 @@
+# screwlfd evaluate experiments/ours_tables.yaml -o report/ours_tables
+kind: trials
+methods:
+- ours
+tasks:
+- peg
+- battery
+- lock
+- screw
+directions:
+- forward
+- reverse
+demonstrations:
+- complete
+- unfinished
+unfinished_fraction:
+  peg: 0.6
+  battery: 0.8
+  lock: 0.6
+  screw: 0.6
+trials_per_cell: 5
+first_seed: 1
+teacher_seeds:
+- 0
+duration_s: 0.0
+workers: 2
