@@ -11,7 +11,6 @@ in the same run, on the peg's translations and on the screw's turns.
 """
 
 import dataclasses
-
 import time
 
 import numpy as np
