@@ -38,34 +38,32 @@ def _load(tmp_path, text):
     return load_sweep(path)[1]
 
 
-def test_committed_rows_keep_their_keys_at_the_settings_they_ran_with(monkeypatch):
-    # report/paper_tables ran at 9a448ea, before the measured-progress stall
-    # was on in reverse (decisions E22) and before the screws were tared with
-    # the hand open (S7) and before the screws adapted online (E23): at those
-    # values every row keeps its key; at today's
-    # defaults the reverse rows of the methods that run primitives (ours,
-    # the twist baseline) and every screw row are keyed again.
+def test_the_set_down_probe_keys_again_only_the_rows_whose_search_reads_it(monkeypatch):
+    # report/paper_tables ran before the set-down probe (decisions E24): with
+    # it off every row keeps its key; at today's defaults only the forward
+    # rows of the methods that run the spiral search (ours, the twist
+    # baseline) in the tasks that start in free space are keyed again.
     rows = [json.loads(line) for line in
             (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
-    today = {j.key for j in plan(sweep, [])[0]}
+    today, _ = plan(sweep, [])
     original = trial_sweep._task_experiment
 
     def as_run(task, direction):
         e = copy.deepcopy(original(task, direction))
-        e.controller.progress.measured_window_stall = False
-        e.station.ft_sensor.tare_hand_open_in_contact = False
-        e.controller.adaptation.enabled = False
+        e.controller.spiral.set_down_probe_radius_m = 0.0
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)
-    jobs, _ = plan(sweep, [])
-    keys = {j.key for j in jobs}
-    assert len(rows) == 320 and all(r["key"] in keys for r in rows)
-    primitives = ("ours", "dmp_twist_admittance")
-    assert all((r["key"] in today) == (r["task"] != "screw" and (
-        r["direction"] == "forward" or r["method"] not in primitives)) for r in rows)
-    assert all("condition" not in base_row(j) for j in jobs[:3])
+    before, _ = plan(sweep, [])
+    assert {r["key"] for r in rows} <= {j.key for j in before} | {j.key for j in today}
+    searched = ("ours", "dmp_twist_admittance")
+    for old, new in zip(before, today):
+        method, task, direction = old.cell[:3]
+        assert old.cell == new.cell
+        assert (old.key != new.key) == (direction == "forward" and method in searched
+                                        and task != "screw")
+    assert all("condition" not in base_row(j) for j in today[:3])
 
 
 def test_conditions_apply_and_enter_rows_and_keys(tmp_path):

@@ -44,6 +44,19 @@ class SpiralSearchConfig:
     # termination_force_N is a drop too; on a surface the advance stays near
     # zero (the contact's give), while the press builds the push.
     drop_travel_m: float = 0.002
+    # Ours (E24): where the object is set down (no insertion along the tool
+    # axis, E5), a rest under the press is confirmed by a lateral probe with
+    # the push released: one circle of this radius. An object in its cavity
+    # moves no further than its clearance (0.5 mm a side for the cells) across
+    # it, one on a rim moves with the circle; 3 mm is that clearance plus the
+    # admittance's yield to a 1-2 N wall load, with margin. 0: the entrance
+    # depth rule alone (before E24).
+    set_down_probe_radius_m: float = 0.003
+    set_down_probe_duration_s: float = 1.5
+    # Confined: the measured path's spread across its narrowest direction
+    # (sqrt(2 lambda_min) of its covariance; the radius for a free circle) is
+    # below this fraction of the radius.
+    set_down_confined_fraction: float = 0.5
 
 
 @dataclass

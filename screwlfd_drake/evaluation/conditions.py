@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 from screwlfd_drake.config_io import check_tree, overlay
 from screwlfd_drake.controller.config import (AdaptationConfig, ControllerConfig, EvidenceConfig,
-                                              ProgressAdmittanceConfig)
+                                              ProgressAdmittanceConfig, SpiralSearchConfig)
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
@@ -139,6 +139,13 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  # Rows before it probed from the primitive's start (E20).
                  ("controller", "supervisor", "probe_after_demonstrated_length"): False,
                  ("controller", "supervisor", "intermediate_bound_factor"): 0.0,
+                 # Rows before it took a set-down at the demonstrated depth
+                 # without a probe (E24).
+                 ("controller", "spiral", "set_down_probe_radius_m"): 0.0,
+                 ("controller", "spiral", "set_down_probe_duration_s"):
+                     SpiralSearchConfig().set_down_probe_duration_s,
+                 ("controller", "spiral", "set_down_confined_fraction"):
+                     SpiralSearchConfig().set_down_confined_fraction,
                  # Rows before it tared with the hand closed (S7).
                  ("station", "ft_sensor", "tare_hand_open_in_contact"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
@@ -158,6 +165,11 @@ _OURS_ONLY = (("controller", "adaptation"),)
 
 # Read only where the task starts in contact (the screws).
 _CONTACT_START_ONLY = (("station", "ft_sensor", "tare_hand_open_in_contact"),)
+
+# Read only by the forward spiral search of a task that starts in free space.
+_SEARCH_ONLY = (("controller", "spiral", "set_down_probe_radius_m"),
+                ("controller", "spiral", "set_down_probe_duration_s"),
+                ("controller", "spiral", "set_down_confined_fraction"))
 
 
 @functools.lru_cache(maxsize=None)
@@ -181,7 +193,8 @@ def key_dict(experiment: dict):
             parent = parent.get(name, {})
         if (parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY
                 or dmp and path in _PRIMITIVES_ONLY or free_start and path in _CONTACT_START_ONLY
-                or baseline and path in _OURS_ONLY):
+                or baseline and path in _OURS_ONLY
+                or (not forward or dmp or not free_start) and path in _SEARCH_ONLY):
             parent.pop(path[-1], None)
     return out
 

@@ -106,6 +106,38 @@ class _Axis(NamedTuple):
         state.set_value(index, np.append(self.z_S, self.depth0))
 
 
+class _Probe(NamedTuple):
+    """The set-down probe (E24): tick -1 idle; the moments of the measured lateral path in S."""
+
+    tick: int = -1
+    x: float = 0.0            # the spiral point it probes around
+    y: float = 0.0
+    hold: float = 0.0         # the measured depth, held during the probe
+    refuted: float = math.nan  # depth along z_S of a set-down refuted as a rim
+    n: int = 0
+    sx: float = 0.0
+    sy: float = 0.0
+    sxx: float = 0.0
+    sxy: float = 0.0
+    syy: float = 0.0
+
+    @classmethod
+    def read(cls, context, index):
+        v = context.get_discrete_state(index).get_value()
+        return cls(int(v[0]), *v[1:5].tolist(), int(v[5]), *v[6:].tolist())
+
+    def write(self, state, index):
+        state.set_value(index, np.array(self, float))
+
+    def spread(self):
+        """sqrt(2 lambda_min) of the path's covariance: r for a circle of radius r, 0 for a line."""
+        n = max(self.n, 1)
+        mx, my = self.sx / n, self.sy / n
+        cov = np.array([[self.sxx / n - mx * mx, self.sxy / n - mx * my],
+                        [self.sxy / n - mx * my, self.syy / n - my * my]])
+        return math.sqrt(2.0 * max(np.linalg.eigvalsh(cov)[0], 0.0))
+
+
 class SpiralSearch(LeafSystem):
     """Aligns the tool's z axis with the insertion direction, then searches in a spiral.
 
@@ -155,7 +187,20 @@ class SpiralSearch(LeafSystem):
       low samples: FOUND. A sample that is not low places spiral point k at
       t_k = k / rate_hz: radius radial_rate t_k, angle angular_rate t_k;
       a radius past max_radius_m: EXHAUSTED.
-    Reasons for each rule: docs/decisions.md E3-E6.
+    - set-down (set_down_probe_radius_m > 0, no insertion direction, an
+      entrance point given: the object is set down, E24): in place of the
+      drop and entrance-depth tests, the push is low when it is at least
+      termination_force_N (at rest under the press) and the tool is past
+      any refuted rim by drop_travel_m. termination_stable_samples such
+      samples start the probe: the depth held at the measured one (the push
+      released), the offset runs one circle of that radius around the
+      spiral point in set_down_probe_duration_s (the radius ramped over the
+      first and last sixth). Confined, FOUND: the measured lateral path's
+      spread across its narrowest direction (sqrt(2 lambda_min) of its
+      covariance) is below set_down_confined_fraction of the radius.
+      Otherwise the rest was a rim: its depth is kept, the press resumes
+      (disarmed), the spiral goes on.
+    Reasons for each rule: docs/decisions.md E3-E6, E24.
     """
 
     def __init__(self, config=SpiralSearchConfig(), insertion_direction_W=None, period_s=1e-3,
@@ -164,6 +209,9 @@ class SpiralSearch(LeafSystem):
         self._past_entrance = -config.drop_travel_m if past_entrance_m is None else past_entrance_m
         self._max_turn = float(max_realignment_rad)
         self._entrance = None if entrance_point_W is None else np.asarray(entrance_point_W, float)
+        # A set-down (E5: no insertion along the tool axis) confirmed by the probe (E24).
+        self._sets_down = (config.set_down_probe_radius_m > 0.0 and self._entrance is not None
+                           and insertion_direction_W is None)
         self._c = config
         self._dt = period_s
         self._direction = None if insertion_direction_W is None else np.asarray(insertion_direction_W, float)
@@ -180,6 +228,8 @@ class SpiralSearch(LeafSystem):
         self._status = self.DeclareDiscreteState([_SEARCHING])
         self._done = self.DeclareDiscreteState([_OFF])
         self._found = self.DeclareDiscreteState(pose_to_vector(RigidTransform()))
+        self._probe = self.DeclareDiscreteState(np.array(_Probe(), float))
+        self._probe_ticks = max(6, round(config.set_down_probe_duration_s / period_s))
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_pose,
             {self.discrete_state_ticket(i) for i in (self._frame, self._offset, self._done, self._found)})
@@ -206,11 +256,24 @@ class SpiralSearch(LeafSystem):
             self._align(context, state, ticks)
             progress._replace(ticks=ticks).write(state, self._progress)
             return
+        probe = _Probe.read(context, self._probe)
+        if probe.tick >= 0:
+            if self._probe_step(context, state, probe):
+                # A rim: the push must build up again before a low one counts.
+                progress = progress._replace(armed=False, stable=0)
+            progress._replace(ticks=ticks).write(state, self._progress)
+            return
         x, y, depth = context.get_discrete_state(self._offset).get_value()
-        low, armed, depth = self._press(context, progress.armed, depth)
+        low, confirm, armed, depth = self._press(context, progress.armed, depth, probe.refuted)
         placed, stable = progress.placed, progress.stable
         if (ticks - self._align_ticks - 1) % self._sample_ticks == 0:
-            x, y, placed, stable = self._sample(context, state, low, placed, stable, x, y)
+            x, y, placed, stable = self._sample(context, state, low, placed, stable, x, y, confirm)
+            if confirm and stable >= self._c.termination_stable_samples:
+                stable = 0
+                hold = float(_Axis.read(context, self._axis).z_S
+                             @ (self._measured.Eval(context).translation()
+                                - _Frame.read(context, self._frame).p_W0))
+                _Probe(0, x, y, hold, probe.refuted).write(state, self._probe)
         state.set_value(self._offset, [x, y, depth])
         _Progress(True, ticks, placed, stable, armed).write(state, self._progress)
 
@@ -238,29 +301,35 @@ class SpiralSearch(LeafSystem):
             axis._replace(depth0=axis.z_S @ self._measured.Eval(context).translation()).write(
                 state, self._axis)
 
-    def _press(self, context, armed, depth):
-        """(low, armed, depth): the drop test, then the integral force loop on the depth."""
+    def _press(self, context, armed, depth, refuted):
+        """(low, to be confirmed, armed, depth): the drop tests, then the integral force loop on the depth."""
         c = self._c
         push = -self._wrench.Eval(context)[5]
         if not armed:
             axis = _Axis.read(context, self._axis)
             advance = axis.z_S @ self._measured.Eval(context).translation() - axis.depth0
             armed = push >= c.press_force_N or advance >= c.drop_travel_m
-        low = armed and push < c.termination_force_N or self._at_entrance_depth(context)
+        if self._sets_down:
+            # E24: rest under the press, past any refuted rim; the probe decides.
+            low = push >= c.termination_force_N and self._past_rim(context, refuted)
+            confirm = low
+        else:
+            low = armed and push < c.termination_force_N or self._at_entrance_depth(context)
+            confirm = False
         if not low:
             rate = min(max(c.press_gain_m_per_Ns * (c.press_force_N - push), -c.press_max_speed_m_s),
                        c.press_max_speed_m_s)
             depth += rate * self._dt
-        return low, armed, depth
+        return low, confirm, armed, depth
 
-    def _sample(self, context, state, low, placed, stable, x, y):
-        """(x, y, placed, stable) after a sample: found, exhausted, or the next spiral point."""
+    def _sample(self, context, state, low, placed, stable, x, y, confirm=False):
+        """(x, y, placed, stable) after a sample: found (unless it is to be confirmed first),
+        exhausted, or the next spiral point."""
         c = self._c
         stable = stable + 1 if low else 0
         if stable >= c.termination_stable_samples:
-            state.get_mutable_vector(self._status).SetAtIndex(0, float(SpiralStatus.FOUND))
-            state.get_mutable_vector(self._done).SetAtIndex(0, _ON)
-            state.set_value(self._found, pose_to_vector(self._measured.Eval(context)))
+            if not confirm:
+                self._set_found(context, state)
         elif stable == 0:
             t_k = placed / c.rate_hz
             radius = c.radial_rate_m_s * t_k
@@ -272,11 +341,52 @@ class SpiralSearch(LeafSystem):
                 placed += 1
         return x, y, placed, stable
 
+    def _set_found(self, context, state):
+        state.get_mutable_vector(self._status).SetAtIndex(0, float(SpiralStatus.FOUND))
+        state.get_mutable_vector(self._done).SetAtIndex(0, _ON)
+        state.set_value(self._found, pose_to_vector(self._measured.Eval(context)))
+
+    def _probe_step(self, context, state, probe):
+        """One tick of the set-down probe: the circle's point, the path's moments, at its end the
+        verdict. True when the set-down was refuted (a rim)."""
+        n_ticks, k = self._probe_ticks, probe.tick
+        ramp = n_ticks // 6
+        frame = _Frame.read(context, self._frame)
+        if k >= n_ticks:
+            state.set_value(self._offset, [probe.x, probe.y, probe.hold])
+            refuted = probe.spread() >= self._c.set_down_confined_fraction * self._c.set_down_probe_radius_m
+            if refuted:
+                # The rim's depth as the set-down test saw it, under the push.
+                probe = _Probe(refuted=float(frame.R_WS[:, 2] @ frame.p_W0) + probe.hold)
+            else:
+                self._set_found(context, state)
+            probe._replace(tick=-1).write(state, self._probe)
+            return refuted
+        scale = min(1.0, k / ramp, (n_ticks - k) / ramp)
+        angle = 2.0 * math.pi * (k - ramp) / (n_ticks - 2 * ramp)
+        r = self._c.set_down_probe_radius_m * scale
+        state.set_value(self._offset, [probe.x + r * math.cos(angle), probe.y + r * math.sin(angle),
+                                       probe.hold])
+        if ramp <= k < n_ticks - ramp:
+            d = frame.R_WS.T @ (self._measured.Eval(context).translation() - frame.p_W0)
+            probe = probe._replace(n=probe.n + 1, sx=probe.sx + d[0], sy=probe.sy + d[1],
+                                   sxx=probe.sxx + d[0] * d[0], sxy=probe.sxy + d[0] * d[1],
+                                   syy=probe.syy + d[1] * d[1])
+        probe._replace(tick=k + 1).write(state, self._probe)
+        return False
+
     def _at_entrance_depth(self, context):
         if self._entrance is None:
             return False
         z_S = _Axis.read(context, self._axis).z_S
         return z_S @ (self._measured.Eval(context).translation() - self._entrance) >= self._past_entrance
+
+    def _past_rim(self, context, refuted):
+        """No set-down refuted yet, or the tool a drop's travel past the refuted rim along z_S."""
+        if math.isnan(refuted):
+            return True
+        z_S = _Axis.read(context, self._axis).z_S
+        return z_S @ self._measured.Eval(context).translation() - refuted >= self._c.drop_travel_m
 
     def _calc_realignment(self, context, output):
         frame = _Frame.read(context, self._frame)
