@@ -1,7 +1,8 @@
 """Full novel-object trials on the simulated station (slow): each task's skill
 learned from its ORIGINAL task's bundled demonstration (seed 0, complete),
 moved onto the novel fixture's nominal pose, run (forward, and the M10
-reverse) against the seeded fixture error of randomization seed 1
+reverse) against the seeded fixture error of randomization seed 1, and the
+14500 at seed 5, where it first rests on the rim
 (experiments/novel_*.yaml).
 
 Known failures are marked `xfail(strict=True)` with the measured reason.
@@ -33,6 +34,14 @@ CASES = [
     for t, d, why in CASES])
 def test_novel_object_trial(task, direction):
     check(run_trial(experiment(task, direction)), 1.0)
+
+
+@pytest.mark.slow
+def test_a_cell_set_down_on_the_rim_is_probed_and_found_in_the_cavity():
+    # Fixture seed 5: the 14500 first rests on the bed's rim, at the 18650's
+    # demonstrated depth; E5 took it for the floor and timed out, the probe
+    # refutes it (decisions E24): completed in 27.6 s.
+    check(run_trial(experiment("novel_battery", "forward", seed=5)), 1.0)
 
 
 def _near_the_stop(name, xy):

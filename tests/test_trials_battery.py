@@ -33,9 +33,9 @@ def test_battery_trial(direction, unfinished):
 
 SEED_3 = pytest.mark.xfail(strict=True, reason=(
     "measured: the bed is 4.1 mm off along and 5.1 mm across the cavity (the largest "
-    "error of seeds 0-4); the cell pressed on the side wall's rim for 24 s, fell off it "
-    "2.6 mm to +y and was found at the demonstrated depth, then slid 38 mm (27 "
-    "demonstrated), tilted 26 deg and seated 10.5 mm: completed but task not done"))
+    "error of seeds 0-4); the cell rests on the side wall's rim, the set-down probe "
+    "refutes it (E24), it falls off and is found on the floor at 22.5 s, then slides 38 mm "
+    "(26 demonstrated) and turns 24.6 deg (20.7): completed but task not done"))
 
 
 @pytest.mark.slow
