@@ -33,9 +33,10 @@ def test_battery_trial(direction, unfinished):
 
 SEED_3 = pytest.mark.xfail(strict=True, reason=(
     "measured: the bed is 4.1 mm off along and 5.1 mm across the cavity (the largest "
-    "error of seeds 0-4); the cell rests on the side wall's rim, the set-down probe "
-    "refutes it (E24), it falls off and is found on the floor at 22.5 s, then slides 38 mm "
-    "(26 demonstrated) and turns 24.6 deg (20.7): completed but task not done"))
+    "error of seeds 0-4); the cell rests on the side wall, the set-down probe refutes it "
+    "(E24) but its 3 mm circle does not reach the cavity; pressed on, the tilted cell "
+    "sinks onto the wall 7.6 mm off the centreline, sticks under the probe, is taken as "
+    "set down at 22.5 s and slid 38 mm along the wall: completed but task not done"))
 
 
 @pytest.mark.slow
