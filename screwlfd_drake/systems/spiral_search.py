@@ -112,6 +112,7 @@ class _Probe(NamedTuple):
     tick: int = -1
     x: float = 0.0            # the spiral point it probes around
     y: float = 0.0
+    press: float = 0.0        # the press depth when it started
     hold: float = 0.0         # the measured depth, held during the probe
     refuted: float = math.nan  # depth along z_S of a set-down refuted as a rim
     n: int = 0
@@ -124,7 +125,7 @@ class _Probe(NamedTuple):
     @classmethod
     def read(cls, context, index):
         v = context.get_discrete_state(index).get_value()
-        return cls(int(v[0]), *v[1:5].tolist(), int(v[5]), *v[6:].tolist())
+        return cls(int(v[0]), *v[1:6].tolist(), int(v[6]), *v[7:].tolist())
 
     def write(self, state, index):
         state.set_value(index, np.array(self, float))
@@ -192,12 +193,13 @@ class SpiralSearch(LeafSystem):
       drop and entrance-depth tests, the push is low when it is at least
       termination_force_N (at rest under the press) and the tool is past
       any refuted rim by drop_travel_m. termination_stable_samples such
-      samples start the probe: the depth held at the measured one (the push
-      released), the offset runs one circle of that radius around the
-      spiral point in set_down_probe_duration_s (the radius ramped over the
-      first and last sixth). Confined, FOUND: the measured lateral path's
-      spread across its narrowest direction (sqrt(2 lambda_min) of its
-      covariance) is below set_down_confined_fraction of the radius.
+      samples start the probe: the depth taken to the measured one (the
+      push released) over its first sixth, the offset runs one circle of
+      that radius around the spiral point in set_down_probe_duration_s (the
+      radius ramped over the first and last sixth). Confined, FOUND: the
+      measured lateral path's spread across its narrowest direction
+      (sqrt(2 lambda_min) of its covariance) is below
+      set_down_confined_fraction of the radius.
       Otherwise the rest was a rim: its depth is kept, the press resumes
       (disarmed), the spiral goes on.
     Reasons for each rule: docs/decisions.md E3-E6, E24.
@@ -273,7 +275,7 @@ class SpiralSearch(LeafSystem):
                 hold = float(_Axis.read(context, self._axis).z_S
                              @ (self._measured.Eval(context).translation()
                                 - _Frame.read(context, self._frame).p_W0))
-                _Probe(0, x, y, hold, probe.refuted).write(state, self._probe)
+                _Probe(0, x, y, depth, hold, probe.refuted).write(state, self._probe)
         state.set_value(self._offset, [x, y, depth])
         _Progress(True, ticks, placed, stable, armed).write(state, self._progress)
 
@@ -365,8 +367,12 @@ class SpiralSearch(LeafSystem):
         scale = min(1.0, k / ramp, (n_ticks - k) / ramp)
         angle = 2.0 * math.pi * (k - ramp) / (n_ticks - 2 * ramp)
         r = self._c.set_down_probe_radius_m * scale
+        # The push is released over the first ramp too: a step back to the
+        # measured depth jolted the arm (16.6 N in one sample, 18650 seed 4).
+        release = min(1.0, k / ramp)
+        depth = probe.press + release * (probe.hold - probe.press)
         state.set_value(self._offset, [probe.x + r * math.cos(angle), probe.y + r * math.sin(angle),
-                                       probe.hold])
+                                       depth])
         if ramp <= k < n_ticks - ramp:
             d = frame.R_WS.T @ (self._measured.Eval(context).translation() - frame.p_W0)
             probe = probe._replace(n=probe.n + 1, sx=probe.sx + d[0], sy=probe.sy + d[1],
