@@ -39,10 +39,10 @@ def _load(tmp_path, text):
 
 
 def test_the_set_down_probe_keys_again_only_the_rows_whose_search_reads_it(monkeypatch):
-    # report/paper_tables ran before the set-down probe (decisions E24): with
-    # it off every row keeps its key; at today's defaults only the forward
-    # rows of the methods that run the spiral search (ours, the twist
-    # baseline) in the tasks that start in free space are keyed again.
+    # The set-down probe (decisions E24) keys again only the forward rows of
+    # the methods that run the spiral search (ours, the twist baseline) in
+    # the tasks that start in free space; every committed row of
+    # report/paper_tables has a key of one side or the other.
     rows = [json.loads(line) for line in
             (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
