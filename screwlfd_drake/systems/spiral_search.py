@@ -139,6 +139,9 @@ class _Probe(NamedTuple):
         return math.sqrt(2.0 * max(np.linalg.eigvalsh(cov)[0], 0.0))
 
 
+_NO_PROBE = _Probe()
+
+
 class SpiralSearch(LeafSystem):
     """Aligns the tool's z axis with the insertion direction, then searches in a spiral.
 
@@ -258,7 +261,8 @@ class SpiralSearch(LeafSystem):
             self._align(context, state, ticks)
             progress._replace(ticks=ticks).write(state, self._progress)
             return
-        probe = _Probe.read(context, self._probe)
+        # Only a set-down search ever probes: the others skip the state read.
+        probe = _Probe.read(context, self._probe) if self._sets_down else _NO_PROBE
         if probe.tick >= 0:
             if self._probe_step(context, state, probe):
                 # A rim: the push must build up again before a low one counts.
