@@ -38,31 +38,47 @@ def _load(tmp_path, text):
     return load_sweep(path)[1]
 
 
-def test_the_set_down_probe_keys_again_only_the_rows_whose_search_reads_it(monkeypatch):
-    # The set-down probe (decisions E24) keys again only the forward rows of
-    # the methods that run the spiral search (ours, the twist baseline) in
-    # the tasks that start in free space; every committed row of
-    # report/paper_tables has a key of one side or the other.
-    rows = [json.loads(line) for line in
-            (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
-    _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
-    today, _ = plan(sweep, [])
+def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True):
+    """The sweep's jobs as planned with E24's probe and E25's re-anchoring on or off."""
     original = trial_sweep._task_experiment
 
     def as_run(task, direction):
         e = copy.deepcopy(original(task, direction))
-        e.controller.spiral.set_down_probe_radius_m = 0.0
+        if not probe:
+            e.controller.spiral.set_down_probe_radius_m = 0.0
+        if not reanchor:
+            e.controller.regrasp.reanchor_along_axis = False
         return e
 
     monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)
-    before, _ = plan(sweep, [])
-    assert {r["key"] for r in rows} <= {j.key for j in before} | {j.key for j in today}
-    searched = ("ours", "dmp_twist_admittance")
-    for old, new in zip(before, today):
-        method, task, direction = old.cell[:3]
-        assert old.cell == new.cell
-        assert (old.key != new.key) == (direction == "forward" and method in searched
-                                        and task != "screw")
+    jobs, _ = plan(sweep, [])
+    monkeypatch.setattr(trial_sweep, "_task_experiment", original)
+    return jobs
+
+
+def test_new_execution_rules_key_again_only_the_rows_that_read_them(monkeypatch):
+    # The set-down probe (decisions E24) keys again only the forward rows of
+    # the methods that run the spiral search (ours, the twist baseline) in
+    # the tasks that start in free space; the re-anchoring after a regrasp
+    # (E25) only the rows of those methods on the screw, the task that
+    # regrasps. Every committed row of report/paper_tables has the key of
+    # one of the four.
+    rows = [json.loads(line) for line in
+            (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
+    _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
+    today, _ = plan(sweep, [])
+    no_probe = _plan_as_run(monkeypatch, sweep, probe=False)
+    no_reanchor = _plan_as_run(monkeypatch, sweep, reanchor=False)
+    neither = _plan_as_run(monkeypatch, sweep, probe=False, reanchor=False)
+    assert {r["key"] for r in rows} <= {j.key for jobs in (today, no_probe, no_reanchor, neither)
+                                        for j in jobs}
+    primitives = ("ours", "dmp_twist_admittance")
+    for job, probe_off, reanchor_off in zip(today, no_probe, no_reanchor):
+        method, task, direction = job.cell[:3]
+        assert job.cell == probe_off.cell == reanchor_off.cell
+        assert (job.key != probe_off.key) == (direction == "forward" and method in primitives
+                                              and task != "screw")
+        assert (job.key != reanchor_off.key) == (method in primitives and task == "screw")
     assert all("condition" not in base_row(j) for j in today[:3])
 
 

@@ -175,7 +175,9 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         if config.supervisor.intermediate_bound_factor > 0 else None))
     safety = add("wrench_safety", WrenchSafety(config.limits, dt))
     adapt = config.adaptation.enabled
-    generator = add("primitive_generator", ScrewPrimitiveGenerator(primitives, dt, adaptive=adapt))
+    generator = add("primitive_generator", ScrewPrimitiveGenerator(
+        primitives, dt, adaptive=adapt,
+        reanchor_after_regrasp=config.regrasp.enabled and config.regrasp.reanchor_along_axis))
     measured_stall = not forward and config.progress.measured_window_stall
     progress = add("progress_admittance", ProgressAdmittance(
         primitives, config.load_translation, config.load_screw, config.progress, dt,

@@ -147,7 +147,10 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("controller", "spiral", "set_down_confined_fraction"):
                      SpiralSearchConfig().set_down_confined_fraction,
                  # Rows before it tared with the hand closed (S7).
-                 ("station", "ft_sensor", "tare_hand_open_in_contact"): False}
+                 ("station", "ft_sensor", "tare_hand_open_in_contact"): False,
+                 # Rows before it started each grasp interval at the last
+                 # one's desired pose (E25).
+                 ("controller", "regrasp", "reanchor_along_axis"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"),
                  ("controller", "probing", "unsigned_load"),
@@ -165,6 +168,9 @@ _OURS_ONLY = (("controller", "adaptation"),)
 
 # Read only where the task starts in contact (the screws).
 _CONTACT_START_ONLY = (("station", "ft_sensor", "tare_hand_open_in_contact"),)
+
+# Read only by the primitives of a task that regrasps.
+_REGRASP_ONLY = (("controller", "regrasp", "reanchor_along_axis"),)
 
 # Read only by the forward spiral search of a task that starts in free space.
 _SEARCH_ONLY = (("controller", "spiral", "set_down_probe_radius_m"),
@@ -187,6 +193,7 @@ def key_dict(experiment: dict):
     dmp = out.get("method") in DMP_METHODS
     baseline = out.get("method", "ours") != "ours"
     free_start = not _starts_in_contact(out.get("task"))
+    regrasps = bool(out.get("controller", {}).get("regrasp", {}).get("enabled", False))
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:
@@ -194,6 +201,7 @@ def key_dict(experiment: dict):
         if (parent.get(path[-1], value) == value or forward and path in _REVERSE_ONLY
                 or dmp and path in _PRIMITIVES_ONLY or free_start and path in _CONTACT_START_ONLY
                 or baseline and path in _OURS_ONLY
+                or (dmp or not regrasps) and path in _REGRASP_ONLY
                 or (not forward or dmp or not free_start) and path in _SEARCH_ONLY):
             parent.pop(path[-1], None)
     return out

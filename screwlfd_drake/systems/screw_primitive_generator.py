@@ -49,13 +49,14 @@ class _Latch(NamedTuple):
     p0: np.ndarray            # T0's translation
     realigned: bool           # R_PE is not the identity
     R_PE: np.ndarray          # 3x3 (None when not realigned)
+    lead: float               # T0's place along the axis ahead of the measured pose's, m
 
     @classmethod
     def read(cls, context, index):
         v = context.get_discrete_state(index).get_value()
         realigned = bool(v[14])
         return cls(int(v[0]), int(v[1]), v[2:11].reshape(3, 3), v[11:14], realigned,
-                   v[15:24].reshape(3, 3) if realigned else None)
+                   v[15:24].reshape(3, 3) if realigned else None, float(v[24]))
 
     @staticmethod
     def read_epoch(context, index):
@@ -63,12 +64,14 @@ class _Latch(NamedTuple):
         return context.get_discrete_state(index).GetAtIndex(0)
 
     @staticmethod
-    def vector(epoch, index, X0, R_PE=None):
+    def vector(epoch, index, X0, R_PE=None, lead=0.0):
         """The latch of T0 = X0 whose tool is turned by R_PE in the twist's frame (None: not)."""
         if R_PE is None:
-            return np.concatenate([[epoch, index], pose_to_vector(X0), [0.0], np.eye(3).ravel()])
+            return np.concatenate([[epoch, index], pose_to_vector(X0), [0.0], np.eye(3).ravel(),
+                                   [lead]])
         R_WP = X0.rotation().matrix() @ R_PE.T
-        return np.concatenate([[epoch, index], R_WP.ravel(), X0.translation(), [1.0], R_PE.ravel()])
+        return np.concatenate([[epoch, index], R_WP.ravel(), X0.translation(), [1.0], R_PE.ravel(),
+                               [lead]])
 
 
 class ScrewPrimitiveGenerator(LeafSystem):
@@ -102,6 +105,11 @@ class ScrewPrimitiveGenerator(LeafSystem):
     - primitive_epoch: a counter; each change starts primitive_index anew.
     - rewind_angle: phi >= 0, turns the tool back about the screw axis by
       phi without moving along it (the open-gripper rotation of a regrasp).
+      A new epoch of the same screw primitive latched while phi is nonzero
+      follows a regrasp: with reanchor_after_regrasp, T0 is X_WE_start moved
+      along the axis to lead the measured pose by as much as the primitive's
+      first start led it (the tool closed on the screw where the screw is,
+      and keeps the push it started with; decisions E25).
     - screw_W (only with adaptive=True): 8-vector [s_W, q_W, h, index] from
       OnlineScrewAdaptation; while index is the latched primitive's, it
       replaces that primitive's axis, point and pitch, taken into the twist's
@@ -135,8 +143,9 @@ class ScrewPrimitiveGenerator(LeafSystem):
     start input may close a loop through the pose selector.
     """
 
-    def __init__(self, primitives, period_s=1e-3, adaptive=False):
+    def __init__(self, primitives, period_s=1e-3, adaptive=False, reanchor_after_regrasp=False):
         super().__init__()
+        self._reanchor = bool(reanchor_after_regrasp)
         if not primitives:
             raise ValueError("ScrewPrimitiveGenerator needs at least one primitive")
         self._axes = [_Axis(p) for p in primitives]
@@ -176,8 +185,29 @@ class ScrewPrimitiveGenerator(LeafSystem):
         index = min(max(int(self._index.Eval(context)[0]), 0), len(self._axes) - 1)
         follows = latch.epoch >= 0 and index != latch.index
         X0 = (self._measured if follows else self._start).Eval(context)
-        state.set_value(self._latch,
-            _Latch.vector(int(epoch), index, X0, self._realignment_rotation(context)))
+        R_PE = self._realignment_rotation(context)
+        lead = 0.0
+        if self._reanchor and self._axes[index].screw:
+            p_m = self._measured.Eval(context).translation()
+            if latch.epoch >= 0 and not follows and self._rewind.Eval(context)[0] != 0.0:
+                X0, lead = self._reanchored(context, X0, p_m, latch.lead), latch.lead
+            else:
+                R_WP = X0.rotation().matrix() if R_PE is None else X0.rotation().matrix() @ R_PE.T
+                lead = float((X0.translation() - p_m) @ (R_WP @ self._axes[index].s))
+        state.set_value(self._latch, _Latch.vector(int(epoch), index, X0, R_PE, lead))
+
+    def _reanchored(self, context, X0, p_m, lead):
+        """X0 moved along the latched screw axis to `lead` ahead of p_m, the measured position.
+
+        Without it the start of each grasp interval is the last one's desired
+        pose, so a pitch error adds up over the regrasps, and the hand closes
+        that far off the screw (E25). Only the axial part moves: across the
+        axis the measured pose carries the arm's tracking offset.
+        """
+        latch, axis = self._latched(context)
+        s_W = latch.R0 @ axis.s
+        p0 = X0.translation()
+        return RigidTransform(X0.rotation(), p0 + (lead - (p0 - p_m) @ s_W) * s_W)
 
     def _realignment_rotation(self, context):
         """R_PE = exp([r]) of the realignment_E input, or None for none."""

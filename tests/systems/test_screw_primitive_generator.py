@@ -140,3 +140,58 @@ def test_the_same_primitive_restarted_starts_from_the_start_input():
     fix["theta"].FixValue(context, [0.0])
     advance_ticks(simulator, 1)
     assert_pose_close(desired(system, context), X_start)
+
+
+def _regrasp_relatch(reanchor, offset_W, lead=0.0):
+    """The start pose latched for the next grasp interval of the screw, after
+    a rewind, with the measured pose offset_W (in W) from the commanded
+    start; the first start led the measured pose by `lead` along the axis."""
+    system = ScrewPrimitiveGenerator([SCREW, TRANSLATION], reanchor_after_regrasp=reanchor)
+    simulator, context = simulator_for(system)
+    behind = RigidTransform(-lead * (X0.rotation().matrix() @ S))
+    for name, v in (("theta", [0.4]), ("X_WE_start", X0), ("X_WE_measured", behind @ X0),
+                    ("primitive_index", [0]), ("primitive_epoch", [1]), ("rewind_angle", [0.0])):
+        system.GetInputPort(name).FixValue(context, v)
+    advance_ticks(simulator, 1)
+    start = RigidTransform(desired(system, context))
+    # The handover tick into the next interval: new epoch, rewind still held.
+    system.GetInputPort("rewind_angle").FixValue(context, [0.4])
+    system.GetInputPort("X_WE_start").FixValue(context, start)
+    system.GetInputPort("X_WE_measured").FixValue(
+        context, RigidTransform(start.rotation(), start.translation() + offset_W))
+    system.GetInputPort("primitive_epoch").FixValue(context, [2])
+    advance_ticks(simulator, 1)
+    system.GetInputPort("theta").FixValue(context, [0.0])
+    system.GetInputPort("rewind_angle").FixValue(context, [0.0])
+    return start, RigidTransform(desired(system, context))
+
+
+@pytest.mark.parametrize("lead", [0.0, 0.002])
+def test_a_grasp_interval_after_a_regrasp_starts_at_the_measured_place_along_the_axis(lead):
+    s_W = X0.rotation().matrix() @ S
+    across = np.cross(s_W, [1.0, 0.0, 0.0])
+    offset = 60e-6 * s_W + 30e-6 * across / np.linalg.norm(across)
+    start, latched = _regrasp_relatch(True, offset, lead)
+    # Along the axis it moved to lead the measured pose by what the first
+    # start led it (a push it began with is kept, a drift is not); across
+    # it and in orientation it kept the commanded start (the arm's
+    # tracking offset is no evidence of where the screw is).
+    expected = start.translation() + (60e-6 + lead) * s_W
+    assert np.allclose(latched.translation(), expected, atol=1e-12)
+    assert np.allclose(latched.rotation().matrix(), start.rotation().matrix(), atol=1e-12)
+    # Off, the start pose is latched as it was commanded.
+    start, latched = _regrasp_relatch(False, offset)
+    assert_pose_close(latched, start)
+
+
+def test_no_reanchor_without_a_rewind():
+    system = ScrewPrimitiveGenerator([SCREW, TRANSLATION], reanchor_after_regrasp=True)
+    simulator, context = simulator_for(system)
+    for name, v in (("theta", [0.0]), ("X_WE_start", X0),
+                    ("X_WE_measured", X0 @ RigidTransform([0.0, 0.0, 0.001])),
+                    ("primitive_index", [0]), ("primitive_epoch", [1]), ("rewind_angle", [0.0])):
+        system.GetInputPort(name).FixValue(context, v)
+    advance_ticks(simulator, 1)
+    system.GetInputPort("primitive_epoch").FixValue(context, [2])
+    advance_ticks(simulator, 1)
+    assert_pose_close(desired(system, context), X0)
