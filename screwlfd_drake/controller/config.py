@@ -159,8 +159,9 @@ class RegraspConfig:
     rotate_speed_rad_s: float = 0.5
     open_duration_s: float = 0.5
     close_duration_s: float = 0.5
-    # Each grasp interval starts at the tool's measured place along the screw
-    # axis, not where the last one's desired pose ended (decisions E25).
+    # After a regrasp the next grasp interval starts as far ahead of the
+    # measured pose along the screw axis as the primitive's first start was,
+    # not where the last interval's desired pose ended (decisions E25).
     reanchor_along_axis: bool = True
 
 
