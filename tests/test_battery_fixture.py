@@ -35,10 +35,15 @@ def test_geometry_mirrors_the_model_files(built):
     plant, scene_graph, fixture, _ = built
     g = GEOMETRY
     inspector = scene_graph.model_inspector()
-    spheres = plant.GetCollisionGeometriesForBody(fixture.battery)
+    spheres = [gid for gid in plant.GetCollisionGeometriesForBody(fixture.battery)
+               if "edge_" in inspector.GetName(gid)]
     extent = np.max([np.abs(inspector.GetPoseInFrame(gid).translation())
                      + inspector.GetShape(gid).radius() for gid in spheres], axis=0)
     np.testing.assert_allclose(2 * extent, g.cell_size)
+    # The core box closes the faces 0.3 mm inside them (decisions F4b).
+    core, X_BC = _box_size(plant, scene_graph, fixture.battery, "core")
+    np.testing.assert_allclose(core, np.asarray(g.cell_size) - 0.0006, atol=1e-9)
+    np.testing.assert_allclose(X_BC.translation(), 0.0)
     assert fixture.battery.default_mass() == pytest.approx(g.cell_mass)
     size, X = _box_size(plant, scene_graph, fixture.bed, "wall_positive")
     assert X.translation()[0] + size[0] / 2 == pytest.approx(g.positive_wall_x)

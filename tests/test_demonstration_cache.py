@@ -37,16 +37,16 @@ def test_bundled_seed_is_read_from_the_package(recorder):
 def test_other_seed_is_recorded_once_then_reused(recorder, tmp_path):
     calls, _ = recorder
     path = cache.teacher_demonstration_path("lock", 7, quiet=True)
-    assert path == tmp_path / "cache" / "demonstrations" / f"lock_7_{cache.teacher_version()}.npz"
+    assert path == tmp_path / "cache" / "demonstrations" / f"lock_7_{cache.teacher_version('lock')}.npz"
     assert load_demonstration(path).num_samples > 0
     mtime = path.stat().st_mtime_ns
     assert cache.teacher_demonstration_path("lock", 7) == path
     assert calls == [("lock", 7)] and path.stat().st_mtime_ns == mtime
-    assert cache.demonstration_id("lock", 7) == f"teacher:lock_7@{cache.teacher_version()}"
+    assert cache.demonstration_id("lock", 7) == f"teacher:lock_7@{cache.teacher_version('lock')}"
 
 
 def test_version_is_a_hash_of_the_teacher_and_task_sources():
-    v = cache.teacher_version()
+    v = cache.teacher_version("peg")
     assert len(v) == 12 and int(v, 16) >= 0
     assert cache.cached_path("peg", 9).name == f"peg_9_{v}.npz"
 

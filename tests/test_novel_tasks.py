@@ -62,10 +62,15 @@ def test_14500_bed_mirrors_its_model_files():
     plant.Finalize()
     inspector = scene_graph.model_inspector()
     g = GEOMETRY_14500
-    spheres = plant.GetCollisionGeometriesForBody(fixture.battery)
+    spheres = [i for i in plant.GetCollisionGeometriesForBody(fixture.battery)
+               if "edge_" in inspector.GetName(i)]
     extent = np.max([np.abs(inspector.GetPoseInFrame(i).translation()) + inspector.GetShape(i).radius()
                      for i in spheres], axis=0)
     np.testing.assert_allclose(2 * extent, g.cell_size, atol=1e-9)
+    (core,) = [i for i in plant.GetCollisionGeometriesForBody(fixture.battery)
+               if inspector.GetName(i).endswith("core")]
+    np.testing.assert_allclose(inspector.GetShape(core).size(), np.asarray(g.cell_size) - 0.0006,
+                               atol=1e-9)
     boxes = {inspector.GetName(i).split("::")[-1]: (inspector.GetShape(i).size(), inspector.GetPoseInFrame(i))
              for i in plant.GetCollisionGeometriesForBody(fixture.bed)}
     size, X = boxes["wall_positive"]

@@ -1,6 +1,7 @@
 """A trials sweep's conditions: parsed, applied, in rows and keys; old keys unchanged."""
 
 import copy
+import itertools
 import json
 import subprocess
 import sys
@@ -38,8 +39,10 @@ def _load(tmp_path, text):
     return load_sweep(path)[1]
 
 
-def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True):
-    """The sweep's jobs as planned with E24's probe and E25's re-anchoring on or off."""
+def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True, models=True):
+    """The sweep's jobs as planned with E24's probe, E25's re-anchoring and
+    F4b's battery models (today's, or those every row before had) on or off."""
+    from screwlfd_drake.evaluation import conditions
     original = trial_sweep._task_experiment
 
     def as_run(task, direction):
@@ -50,9 +53,11 @@ def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True):
             e.controller.regrasp.reanchor_along_axis = False
         return e
 
-    monkeypatch.setattr(trial_sweep, "_task_experiment", as_run)
-    jobs, _ = plan(sweep, [])
-    monkeypatch.setattr(trial_sweep, "_task_experiment", original)
+    with monkeypatch.context() as m:
+        m.setattr(trial_sweep, "_task_experiment", as_run)
+        if not models:
+            m.setattr(conditions, "models_changed", lambda task: False)
+        jobs, _ = plan(sweep, [])
     return jobs
 
 
@@ -61,24 +66,26 @@ def test_new_execution_rules_key_again_only_the_rows_that_read_them(monkeypatch)
     # the methods that run the spiral search (ours, the twist baseline) in
     # the tasks that start in free space; the re-anchoring after a regrasp
     # (E25) only the rows of those methods on the screw, the task that
-    # regrasps. Every committed row of report/paper_tables has the key of
-    # one of the four.
+    # regrasps; the battery's closed-face models (F4b) every battery row.
+    # Every committed row of report/paper_tables has the key of one of the
+    # combinations.
     rows = [json.loads(line) for line in
             (ROOT / "report/paper_tables/trials.jsonl").read_text().splitlines()]
     _, sweep = load_sweep(ROOT / "experiments/paper_tables.yaml")
-    today, _ = plan(sweep, [])
-    no_probe = _plan_as_run(monkeypatch, sweep, probe=False)
-    no_reanchor = _plan_as_run(monkeypatch, sweep, reanchor=False)
-    neither = _plan_as_run(monkeypatch, sweep, probe=False, reanchor=False)
-    assert {r["key"] for r in rows} <= {j.key for jobs in (today, no_probe, no_reanchor, neither)
-                                        for j in jobs}
+    plans = {flags: _plan_as_run(monkeypatch, sweep, *flags)
+             for flags in itertools.product((True, False), repeat=3)}
+    assert {r["key"] for r in rows} <= {j.key for jobs in plans.values() for j in jobs}
+    today = plans[True, True, True]
+    no_probe, no_reanchor, old_models = (plans[False, True, True], plans[True, False, True],
+                                         plans[True, True, False])
     primitives = ("ours", "dmp_twist_admittance")
-    for job, probe_off, reanchor_off in zip(today, no_probe, no_reanchor):
+    for job, probe_off, reanchor_off, models_off in zip(today, no_probe, no_reanchor, old_models):
         method, task, direction = job.cell[:3]
-        assert job.cell == probe_off.cell == reanchor_off.cell
+        assert job.cell == probe_off.cell == reanchor_off.cell == models_off.cell
         assert (job.key != probe_off.key) == (direction == "forward" and method in primitives
                                               and task != "screw")
         assert (job.key != reanchor_off.key) == (method in primitives and task == "screw")
+        assert (job.key != models_off.key) == (task == "battery")
     assert all("condition" not in base_row(j) for j in today[:3])
 
 

@@ -29,6 +29,7 @@ from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import InjectionConfig, LearningConfig, ScrewFitConfig
 from screwlfd_drake.station.config import StationConfig, check_station_config
 from screwlfd_drake.tasks import make_task
+from screwlfd_drake.teacher.versions import models_changed, models_digest
 from screwlfd_drake.trial.scenario import DMP_METHODS
 
 _FIELDS = ("name", "station", "controller", "learning", "fixture_error_scale")
@@ -187,7 +188,9 @@ def _starts_in_contact(task):
 
 
 def key_dict(experiment: dict):
-    """The experiment dict that goes into a row's key (see _ADDED_FIELDS)."""
+    """The experiment dict that goes into a row's key (see _ADDED_FIELDS),
+    with the digest of the task's models where they changed since the rows
+    without one (teacher/versions.py)."""
     out = copy.deepcopy(experiment)
     forward = out.get("direction") == "forward"
     dmp = out.get("method") in DMP_METHODS
@@ -204,5 +207,9 @@ def key_dict(experiment: dict):
                 or (dmp or not regrasps) and path in _REGRASP_ONLY
                 or (not forward or dmp or not free_start) and path in _SEARCH_ONLY):
             parent.pop(path[-1], None)
+    # The world's models, where they are not the ones every row before had.
+    task = out.get("task")
+    if task and models_changed(task):
+        out["models"] = models_digest(task)
     return out
 

@@ -151,8 +151,13 @@ def _provenance(scores):
     recorded = sorted({seed for task, seed in real if not is_bundled(task, seed)})
     parts = [f"seeds {_ranges(bundled)} bundled"] if bundled else []
     if recorded:
+        versions = {}
+        for task in _unique(task for task, seed in real if not is_bundled(task, seed)):
+            versions.setdefault(teacher_version(task), []).append(task)
+        named = (next(iter(versions)) if len(versions) == 1 else
+                 ", ".join(f"{v} ({', '.join(tasks)})" for v, tasks in versions.items()))
         parts.append(f"seeds {_ranges(recorded)} recorded by the simulated teacher "
-                     f"(version {teacher_version()})")
+                     f"(version {named})")
     return "; " + ", ".join(parts) if parts else ""
 
 

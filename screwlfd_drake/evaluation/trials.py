@@ -255,14 +255,14 @@ def _recordings(todo, backend, writer, say):
         for index, ok, value in backend.map(record_one, missing):
             task, seed = missing[index]
             if ok:
-                cache.materialize(task, seed, cache.teacher_version(), value)
+                cache.materialize(task, seed, cache.teacher_version(task), value)
                 say(f"  recorded {task} seed {seed} into {cache.cached_path(task, seed)}")
             else:
                 failed[(task, seed)] = value
                 say(f"  {task} teacher seed {seed}: {value}")
     for ts in need:
         if ts not in failed:
-            data[ts] = (cache.teacher_version(), cache.cached_path(*ts).read_bytes())
+            data[ts] = (cache.teacher_version(ts[0]), cache.cached_path(*ts).read_bytes())
     left = []
     for j in todo:
         ts = _teacher(j.cell)

@@ -9,9 +9,11 @@ Cache rules:
 - folder: $SCREWLFD_CACHE_DIR, else $XDG_CACHE_HOME/screwlfd, else
   ~/.cache/screwlfd; files `demonstrations/TASK_SEED_VERSION.npz` in the
   bundled format (recorder.save_bundled);
-- VERSION (`teacher_version()`) is a hash of the teacher's and the tasks'
-  sources (teacher/*.py, tasks/*.py): a change to either records anew, a
-  change elsewhere (station, controller) does not;
+- VERSION (`teacher_version(task)`, teacher/versions.py) is a hash of what a
+  recording of the task is made from: the teacher's sources, the tasks/
+  modules they and the task import, and the task's models. A change to
+  one of those records that task anew; a change elsewhere (station,
+  controller) does not;
 - a recording whose forward task check fails is not cached
   (TeacherFailed, a UserError naming task and seed), nor one the teacher's
   validation rejects;
@@ -22,29 +24,16 @@ Cache rules:
 import hashlib
 import os
 import sys
-from functools import lru_cache
 from pathlib import Path
 
 from screwlfd_drake.errors import UserError
-from screwlfd_drake.paths import DATA_DIR, PACKAGE_DIR
+from screwlfd_drake.paths import DATA_DIR
 from screwlfd_drake.tasks import task_info
-
-_VERSIONED = ("teacher", "tasks")
+from screwlfd_drake.teacher.versions import teacher_version
 
 
 class TeacherFailed(UserError):
     """The simulated teacher's demonstration did not reach the task's success state."""
-
-
-@lru_cache(maxsize=1)
-def teacher_version():
-    """12 hex digits of sha256 over the teacher's and the tasks' source files."""
-    h = hashlib.sha256()
-    for folder in _VERSIONED:
-        for path in sorted((PACKAGE_DIR / folder).glob("*.py")):
-            h.update(f"{folder}/{path.name}\0".encode())
-            h.update(path.read_bytes())
-    return h.hexdigest()[:12]
 
 
 def cache_root():
@@ -70,11 +59,11 @@ def demonstration_id(task, seed):
     if is_bundled(task, seed):
         digest = hashlib.sha256(bundled_path(task, seed).read_bytes()).hexdigest()
         return f"bundled:{task}_{seed}:{digest[:12]}"
-    return f"teacher:{task}_{seed}@{teacher_version()}"
+    return f"teacher:{task}_{seed}@{teacher_version(task)}"
 
 
 def cached_path(task, seed, version=None):
-    return cache_root() / "demonstrations" / f"{task}_{seed}_{version or teacher_version()}.npz"
+    return cache_root() / "demonstrations" / f"{task}_{seed}_{version or teacher_version(task)}.npz"
 
 
 def record(task, seed):
