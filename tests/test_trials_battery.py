@@ -33,10 +33,10 @@ def test_battery_trial(direction, unfinished):
 
 SEED_3 = pytest.mark.xfail(strict=True, reason=(
     "measured: the bed is 4.1 mm off along and 5.1 mm across the cavity (the largest "
-    "error of seeds 0-4); the cell rests on the side wall, the set-down probe refutes it "
-    "(E24) but its 3 mm circle does not reach the cavity; pressed on, the tilted cell "
-    "sinks onto the wall 7.6 mm off the centreline, sticks under the probe, is taken as "
-    "set down at 22.5 s and slid 38 mm along the wall: completed but task not done"))
+    "error of seeds 0-4); the cell rests on the side wall's top, the set-down probe "
+    "refutes it (E24), and the spiral search does not reach the cavity 5 mm across "
+    "before the 60 s timeout (the press's friction holds the cell ~1.8 mm behind the "
+    "spiral; decisions F4b)"))
 
 
 @pytest.mark.slow
