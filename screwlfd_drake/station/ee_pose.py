@@ -22,19 +22,21 @@ class EndEffectorPose(LeafSystem):
     7 arm joints on the arm-only control plant (the same model, the same E;
     it agrees with the full plant's body poses to 1e-16). Reading the full
     plant's `body_poses` instead costs a Python list of every body's pose
-    per tick.
+    per tick. The pose depends on arm_state alone (its ticket): with the
+    default all-sources prerequisite it would be recomputed twice a step.
     """
 
     def __init__(self, X_WBase=RigidTransform()):
         super().__init__()
         self._plant, self._frame_E = make_control_plant(X_WBase)
+        self._frame_W = self._plant.world_frame()
         # Scratch only: every calc sets all of its positions first.
         self._plant_context = self._plant.CreateDefaultContext()
         self._state = self.DeclareVectorInputPort("arm_state", 14)
         self.DeclareAbstractOutputPort("X_WE", lambda: AbstractValue.Make(RigidTransform()),
-                                       self._calc)
+                                       self._calc, {self.input_port_ticket(self._state.get_index())})
 
     def _calc(self, context, output):
         self._plant.SetPositions(self._plant_context, self._state.Eval(context)[:7])
         output.set_value(self._plant.CalcRelativeTransform(
-            self._plant_context, self._plant.world_frame(), self._frame_E))
+            self._plant_context, self._frame_W, self._frame_E))

@@ -22,7 +22,9 @@ class HandDriver(LeafSystem):
 
     The grasp itself is a weld constraint the station's GraspManager
     switches to follow `grasped`; the fingers only close for the picture
-    and are kept out of contact with the held object.
+    and are kept out of contact with the held object. Each output depends
+    only on the inputs it reads (its tickets), so it is computed once per
+    change of them, not on every step.
     """
 
     def __init__(self, grasp_width):
@@ -30,9 +32,11 @@ class HandDriver(LeafSystem):
         self._closed = grasp_width / 2
         self._command = self.DeclareVectorInputPort("hand.command", 1)
         self._fingers = self.DeclareVectorInputPort("finger_state", 4)
-        self.DeclareVectorOutputPort("finger_desired_state", 4, self._desired)
-        self.DeclareVectorOutputPort("hand.state", 2, self._state)
-        self.DeclareVectorOutputPort("grasped", 1, self._grasped)
+        command = {self.input_port_ticket(self._command.get_index())}
+        fingers = {self.input_port_ticket(self._fingers.get_index())}
+        self.DeclareVectorOutputPort("finger_desired_state", 4, self._desired, command)
+        self.DeclareVectorOutputPort("hand.state", 2, self._state, command | fingers)
+        self.DeclareVectorOutputPort("grasped", 1, self._grasped, command)
 
     def _closing(self, context):
         # Unconnected means "keep holding": every task starts pre-grasped.

@@ -21,7 +21,9 @@ class PoseToVector(LeafSystem):
     def __init__(self):
         super().__init__()
         self._X = self.DeclareAbstractInputPort("X", AbstractValue.Make(RigidTransform()))
-        self.DeclareVectorOutputPort("p_rpy", 6, self._calc)
+        # X alone (the default all-sources prerequisite recomputes it twice a step).
+        self.DeclareVectorOutputPort("p_rpy", 6, self._calc,
+                                     {self.input_port_ticket(self._X.get_index())})
 
     def _calc(self, context, output):
         X = self._X.Eval(context)
