@@ -106,6 +106,30 @@ def test_release_drops_the_object_and_closing_regrasps_it():
     assert station.grasp.active(station.plant_context(context)) == []
 
 
+def test_grasp_sync_agrees_with_the_constraints_in_every_context():
+    """sync tracks the welds set_grasp wrote; a context it never wrote is polled."""
+    station = build_sim_station(make_task("peg"))
+    grasp, plant = station.grasp, station.plant
+    fixed = station.diagram.GetInputPort("hand.command")
+
+    def run_sync(context, command):
+        fixed.FixValue(station.diagram.GetMyMutableContextFromRoot(context), [command])
+        grasp.sync(context)
+        return grasp.active(plant.GetMyContextFromRoot(context))
+
+    started = station.diagram.CreateDefaultContext()
+    station.set_initial_state(started)
+    held = grasp.active(plant.GetMyContextFromRoot(started))
+    assert len(held) == 1
+    assert run_sync(started, 1.0) == held            # still held, nothing rewritten
+    assert run_sync(started, 0.0) == []
+    # A new context has every weld active, whatever was last written elsewhere.
+    fresh = station.diagram.CreateDefaultContext()
+    assert grasp.active(plant.GetMyContextFromRoot(fresh)) == grasp.candidates
+    assert run_sync(fresh, 0.0) == []
+    assert run_sync(started, 1.0) == held            # the object did not move: regrasped
+
+
 def test_hardware_station_over_lcm_loopback():
     """The hardware station against a loopback driver on memq:// (no network)."""
     from drake import lcmt_force_torque

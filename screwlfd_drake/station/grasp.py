@@ -12,6 +12,12 @@ which may. Call `install(simulator)` once the simulator exists. Listeners
 (`add_listener`) hear of every grasp and release made with a root context,
 e.g. the F/T sensor, which compensates the held object's weight at its grasp
 pose while it is held.
+
+`sync` runs every step, so it does not poll every constraint (a screw has
+~24): `set_grasp` is the only writer of the constraints' status, and it
+records whether it left one active, with the plant context it wrote. A
+context it has not written (a new one: every weld is active by default) is
+polled once.
 """
 
 from dataclasses import dataclass
@@ -36,7 +42,11 @@ class GraspManager:
         self._frame_E = frame_E
         self.candidates: list[GraspCandidate] = []
         self._grasped_port = None
+        self._hand = None
         self._listeners = []
+        # (plant context, whether a weld is active in it): the last context
+        # set_grasp wrote or sync polled (kept alive, so `is` identifies it).
+        self._held = (None, False)
 
     def add_candidate(self, body, X_EH):
         """Creates the weld constraint for holding `body` at X_EH; before Finalize."""
@@ -47,6 +57,7 @@ class GraspManager:
 
     def set_command_port(self, grasped_port):
         self._grasped_port = grasped_port
+        self._hand = grasped_port.get_system()
 
     def add_listener(self, on_grasp):
         """on_grasp(root_context, candidate or None) after each set_grasp with a root context."""
@@ -61,6 +72,7 @@ class GraspManager:
         listeners if `root_context` is given."""
         for c in self.candidates:
             self._plant.SetConstraintActiveStatus(plant_context, c.constraint_id, c is candidate)
+        self._held = (plant_context, candidate is not None)
         if root_context is not None:
             for on_grasp in self._listeners:
                 on_grasp(root_context, candidate)
@@ -80,11 +92,12 @@ class GraspManager:
     def sync(self, root_context):
         """Makes the constraints follow the hand's grasp command."""
         plant_context = self._plant.GetMyMutableContextFromRoot(root_context)
-        want = self._grasped_port.Eval(
-            self._grasped_port.get_system().GetMyContextFromRoot(root_context))[0] > 0.5
-        # Runs every step: stop at the first active weld (a screw has ~18).
-        status = self._plant.GetConstraintActiveStatus
-        have = any(status(plant_context, c.constraint_id) for c in self.candidates)
+        want = self._grasped_port.Eval(self._hand.GetMyContextFromRoot(root_context))[0] > 0.5
+        known, have = self._held
+        if known is not plant_context:
+            status = self._plant.GetConstraintActiveStatus
+            have = any(status(plant_context, c.constraint_id) for c in self.candidates)
+            self._held = (plant_context, have)
         if want and not have:
             candidate = self.nearest(plant_context)
             if candidate is not None:
