@@ -4,7 +4,7 @@ import math
 from typing import NamedTuple
 
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import EventStatus, LeafSystem
 
 from screwlfd_drake.controller.config import RegraspConfig, SupervisorConfig
 from screwlfd_drake.systems.modes import (
@@ -199,17 +199,20 @@ class SkillSupervisor(LeafSystem):
         return self._inputs[name].Eval(context)[0] == _ON
 
     def _update(self, context, state):
+        # A tick that keeps the Phase says so: the Simulator then leaves the
+        # state alone instead of copying it back, which would invalidate every
+        # output and all that is computed from them downstream.
         ph = context.get_abstract_state(self._phase).get_value()
         if ph.handover:
             new = ph._replace(handover=False, source=ph.pending_source, rewind=ph.pending_rewind)
             if ph.mode not in TERMINAL_MODES and self._on(context, "abort"):
                 new = self._enter(ph, context.get_time(), SkillMode.SAFE_HOLD, EndReason.WRENCH_LIMIT)
         elif ph.mode in TERMINAL_MODES:
-            return
+            return EventStatus.DidNothing()
         else:
             new = self._next(ph, context, context.get_time())
             if new is None:
-                return
+                return EventStatus.DidNothing()
         state.get_mutable_abstract_state(self._phase).set_value(new)
         for index, field in self._mirrors:
             state.get_mutable_discrete_state(index).SetAtIndex(0, float(field(new)))
