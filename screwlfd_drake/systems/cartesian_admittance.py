@@ -11,7 +11,6 @@ from screwlfd_drake.systems.modes import AdmittanceMode
 
 
 _FROZEN, _RESET = float(AdmittanceMode.FROZEN), float(AdmittanceMode.RESET)
-_FORCE_FIRST = np.array([3, 4, 5, 0, 1, 2])  # [tau, F] -> the paper's [F, tau]
 _ZERO6 = np.zeros(6)
 
 
@@ -59,6 +58,8 @@ class CartesianAdmittance(LeafSystem):
         self._a = 1.0 - period_s * self._B / self._M
         self._b = -period_s * self._K / self._M
         self._c = period_s / self._M
+        self._a_list, self._b_list, self._c_list = self._a.tolist(), self._b.tolist(), self._c.tolist()
+        self._limit_list = self._limit.tolist()
         self._wrench = self.DeclareVectorInputPort("wrench_E", 6)
         self._desired = self.DeclareAbstractInputPort(
             "X_WE_desired", AbstractValue.Make(RigidTransform()))
@@ -80,15 +81,23 @@ class CartesianAdmittance(LeafSystem):
             state.set_value(self._correction, _ZERO6)
             state.set_value(self._velocity, _ZERO6)
             return
-        force_first = self._wrench.Eval(context)[_FORCE_FIRST]
+        # Per axis in Python floats (the same IEEE operations in the same
+        # order as the vector form; numpy's per-call cost dominates at 6 entries).
+        tx, ty, tz, fx, fy, fz = self._wrench.Eval(context).tolist()
         values = context.get_discrete_state()
-        x, v = values.get_value(self._correction), values.get_value(self._velocity)
-        v = self._a * v + self._b * x + self._c * force_first
-        x = x + self._dt * v
-        clamped = np.abs(x) > self._limit
-        if clamped.any():
-            x = np.clip(x, -self._limit, self._limit)
-            v = np.where(clamped, 0.0, v)
+        dt = self._dt
+        x, v = [], []
+        for a, b, c, limit, x_i, v_i, w_i in zip(
+                self._a_list, self._b_list, self._c_list, self._limit_list,
+                values.get_value(self._correction).tolist(),
+                values.get_value(self._velocity).tolist(),
+                (fx, fy, fz, tx, ty, tz)):   # [tau, F] -> the paper's [F, tau]
+            v_i = a * v_i + b * x_i + c * w_i
+            x_i = x_i + dt * v_i
+            if abs(x_i) > limit:
+                x_i, v_i = min(max(x_i, -limit), limit), 0.0
+            x.append(x_i)
+            v.append(v_i)
         state.set_value(self._correction, x)
         state.set_value(self._velocity, v)
 
@@ -96,4 +105,5 @@ class CartesianAdmittance(LeafSystem):
         X_WD = self._desired.Eval(context)
         dx = context.get_discrete_state(self._correction).get_value()
         R_WD = X_WD.rotation().matrix()
-        output.set_value(make_pose(R_WD @ rotvec_matrix(dx[3:]), X_WD.translation() + R_WD @ dx[:3]))
+        output.set_value(make_pose(R_WD @ rotvec_matrix(dx[3:].tolist()),
+                                   X_WD.translation() + R_WD @ dx[:3]))

@@ -183,16 +183,18 @@ class ProgressAdmittance(LeafSystem):
             return
         unload = mode == _UNLOAD
         i = internal.index
-        axis = self._axis.Eval(context)
+        # The loads in Python floats (the same operations as on numpy scalars, faster).
+        axis = self._axis.Eval(context).tolist()
+        s_E, q_E = axis[:3], axis[3:]
         wrench = self._wrench.Eval(context)
-        load = scalar_load(wrench, axis[:3], axis[3:],
+        load = scalar_load(wrench.tolist(), s_E, q_E,
                            self._axial_weights[i] if unload else self._weights[i])
         if self._probe_alpha is not None:
             filtered = context.get_discrete_state(self._wrench_filtered).get_value()
             filtered = filtered + self._probe_alpha * (wrench - filtered)
             state.set_value(self._wrench_filtered, filtered)
             state.get_mutable_vector(self._probe_load).SetAtIndex(0, self._probe_fn(
-                filtered, axis[:3], axis[3:], self._weights[i]))
+                filtered.tolist(), s_E, q_E, self._weights[i]))
         # Exact step of v' = -(B v + L) / M with L held over the tick.
         steady = -load / self._damping[i]
         v = steady + (internal.v - steady) * self._decay[i]

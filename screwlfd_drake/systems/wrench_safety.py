@@ -51,11 +51,12 @@ class WrenchSafety(LeafSystem):
     def _update(self, context, state):
         if context.get_discrete_state(self._abort).GetAtIndex(0) == _ON:
             return
-        tx, ty, tz, fx, fy, fz = self._wrench.Eval(context)
+        # Python floats: numpy scalars cost several times more per operation.
+        tx, ty, tz, fx, fy, fz = self._wrench.Eval(context).tolist()
         values = (math.sqrt(fx * fx + fy * fy + fz * fz), math.sqrt(tx * tx + ty * ty), abs(tz))
-        counts = context.get_discrete_state(self._counts).get_value()
+        counts = context.get_discrete_state(self._counts).get_value().tolist()
         new_counts = [c + 1 if v > lim else 0 for c, v, lim in zip(counts, values, self._limits)]
-        if not any(new_counts) and not counts.any():
+        if not any(new_counts) and not any(counts):
             return  # the usual tick: nothing above a limit, nothing to write
         state.set_value(self._counts, new_counts)
         for reason, count in zip(_REASONS, new_counts):
