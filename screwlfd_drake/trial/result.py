@@ -111,23 +111,25 @@ class ReleaseJudge:
     """Takes the task's clear_of_fixture check once, when the reverse skill's
     contact primitives hand over (released, reverse DMP or done)."""
 
-    _AFTER_CONTACT = (SkillMode.RELEASED, SkillMode.REVERSE_DMP, SkillMode.DONE)
+    # As floats, the mode port's values: on_step runs every step.
+    _AFTER_CONTACT = frozenset(float(m) for m in (SkillMode.RELEASED, SkillMode.REVERSE_DMP,
+                                                  SkillMode.DONE))
 
     def __init__(self, td):
         e = td.experiment
         self.active = e.direction == "reverse" and e.method in ("ours", "dmp_twist_admittance")
         self._td = td
         self._mode_port = td.controller.GetOutputPort("mode")
+        self._controller = td.controller
         self.clear = None    # not judged yet
         self.t = None
 
     def on_step(self, root_context):
         if not self.active or self.clear is not None:
             return
-        td = self._td
-        mode = self._mode_port.Eval(td.controller.GetMyContextFromRoot(root_context))[0]
+        mode = self._mode_port.Eval(self._controller.GetMyContextFromRoot(root_context))[0]
         if mode in self._AFTER_CONTACT:
-            sim = td.station.sim
+            sim = self._td.station.sim
             self.clear = sim.task.clear_of_fixture(sim.plant, sim.plant_context(root_context))
             self.t = root_context.get_time()
 

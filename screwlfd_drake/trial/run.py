@@ -25,6 +25,8 @@ from screwlfd_drake.display.units import progress_text
 
 # Simulated seconds per AdvanceTo: the granularity of the progress bar.
 _CHUNK_S = 0.5
+# The monitor runs every step: an enum member lookup costs more than a float.
+_RUNNING = float(EndReason.NONE)
 
 
 def _primitive_kinds(controller):
@@ -59,13 +61,14 @@ def advance_until_skill_ends(simulator, controller, duration_s, on_step=None, pr
     status_ports = [controller.GetOutputPort(name) for name in
                     ("mode", "primitive_index", "theta")]
     kinds = _primitive_kinds(controller)
+    succeeded = EventStatus.Succeeded()
 
     def monitor(root_context):
         if on_step is not None:
             on_step(root_context)
-        if end_port.Eval(controller_context)[0] != EndReason.NONE:
+        if end_port.Eval(controller_context)[0] != _RUNNING:
             return EventStatus.ReachedTermination(controller, "skill ended")
-        return EventStatus.Succeeded()
+        return succeeded
 
     def status():
         return _status_line(*(port.Eval(controller_context)[0] for port in status_ports), kinds)
