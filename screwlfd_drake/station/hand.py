@@ -1,5 +1,6 @@
 """The hand's driver: open/close command to finger set points and hand.state."""
 
+import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from screwlfd_drake.station.panda import FINGER_OPEN
@@ -29,7 +30,10 @@ class HandDriver(LeafSystem):
 
     def __init__(self, grasp_width):
         super().__init__()
-        self._closed = grasp_width / 2
+        closed = grasp_width / 2
+        # Keyed by whether the hand closes: the plant reads one every step.
+        self._set_points = {True: np.array([closed, closed, 0.0, 0.0]),
+                            False: np.array([FINGER_OPEN, FINGER_OPEN, 0.0, 0.0])}
         self._command = self.DeclareVectorInputPort("hand.command", 1)
         self._fingers = self.DeclareVectorInputPort("finger_state", 4)
         command = {self.input_port_ticket(self._command.get_index())}
@@ -43,12 +47,11 @@ class HandDriver(LeafSystem):
         return not self._command.HasValue(context) or self._command.Eval(context)[0] > 0.5
 
     def _desired(self, context, output):
-        q = self._closed if self._closing(context) else FINGER_OPEN
-        output.SetFromVector([q, q, 0.0, 0.0])
+        output.SetFromVector(self._set_points[self._closing(context)])
 
     def _state(self, context, output):
         q = self._fingers.Eval(context)
         output.SetFromVector([q[0] + q[1], float(self._closing(context))])
 
     def _grasped(self, context, output):
-        output.SetFromVector([float(self._closing(context))])
+        output.SetAtIndex(0, float(self._closing(context)))
