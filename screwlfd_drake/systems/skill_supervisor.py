@@ -12,6 +12,9 @@ from screwlfd_drake.systems.modes import (
     SkillMode, SpiralStatus)
 
 _ON = float(Flag.ON)
+# Per-tick checks: a set of the members (hashes as ints) and one reusable status.
+_TERMINAL = frozenset(TERMINAL_MODES)
+_NOTHING = EventStatus.DidNothing()
 _FOUND, _EXHAUSTED = float(SpiralStatus.FOUND), float(SpiralStatus.EXHAUSTED)
 
 _SOURCE = {
@@ -205,14 +208,14 @@ class SkillSupervisor(LeafSystem):
         ph = context.get_abstract_state(self._phase).get_value()
         if ph.handover:
             new = ph._replace(handover=False, source=ph.pending_source, rewind=ph.pending_rewind)
-            if ph.mode not in TERMINAL_MODES and self._on(context, "abort"):
+            if ph.mode not in _TERMINAL and self._on(context, "abort"):
                 new = self._enter(ph, context.get_time(), SkillMode.SAFE_HOLD, EndReason.WRENCH_LIMIT)
-        elif ph.mode in TERMINAL_MODES:
-            return EventStatus.DidNothing()
+        elif ph.mode in _TERMINAL:
+            return _NOTHING
         else:
             new = self._next(ph, context, context.get_time())
             if new is None:
-                return EventStatus.DidNothing()
+                return _NOTHING
         state.get_mutable_abstract_state(self._phase).set_value(new)
         for index, field in self._mirrors:
             state.get_mutable_discrete_state(index).SetAtIndex(0, float(field(new)))
