@@ -7,7 +7,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from screwlfd_drake.systems._pose import axis_angle_matrix, make_pose, pose_to_vector, rotvec_matrix
+from screwlfd_drake.systems._pose import (axis_angle_matrix, identity, make_pose, pose_to_vector,
+                                          rotvec_matrix)
 
 
 class _Axis:
@@ -23,7 +24,7 @@ class _Axis:
     def motion(self, theta):
         """(R, p) of exp(xi theta): about the axis through q, h theta along it."""
         if not self.screw:
-            return np.eye(3), self.s * theta
+            return identity(), self.s * theta
         R = axis_angle_matrix(self.s, theta)
         return R, self.q - R @ self.q + (self.h * theta) * self.s
 
