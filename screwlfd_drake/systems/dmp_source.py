@@ -30,6 +30,11 @@ class _Clock(NamedTuple):
         state.set_value(index, np.array(self, float))
 
     @staticmethod
+    def read_running(context, index):
+        """The running field alone (read on every disabled tick)."""
+        return bool(context.get_discrete_state(index).GetAtIndex(0))
+
+    @staticmethod
     def read_approach(context, index):
         """The approach field alone (read by every pose output)."""
         return context.get_discrete_state(index).GetAtIndex(2)
@@ -100,11 +105,11 @@ class DmpSource(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        clock = _Clock.read(context, self._clock)
-        if self._enable.Eval(context)[0] != _ON:
-            if clock.running:
-                clock._replace(running=False).write(state, self._clock)
+        if self._enable.Eval(context)[0] != _ON:   # most ticks: read only `running`
+            if _Clock.read_running(context, self._clock):
+                _Clock.read(context, self._clock)._replace(running=False).write(state, self._clock)
             return
+        clock = _Clock.read(context, self._clock)
         if not clock.running:
             X = self._start.Eval(context)
             x = self._dmp.initial_state(X.translation(), X.rotation().ToQuaternion().wxyz())

@@ -130,7 +130,8 @@ class ReleaseProber(LeafSystem):
         enabled = self._enable.Eval(context)[0] == _ON
         released = context.get_discrete_state(self._released).GetAtIndex(0) == _ON
         if not enabled or released:
-            if context.get_discrete_state(self._offset).get_value().any():
+            # any() of a list: ndarray.any costs ten times more on 3 entries.
+            if any(context.get_discrete_state(self._offset).get_value().tolist()):
                 state.get_mutable_vector(self._offset).SetZero()
             return
         ticks = schedule.ticks + 1
@@ -161,7 +162,7 @@ class ReleaseProber(LeafSystem):
     def _calc_pose(self, context, output):
         X = self._nominal.Eval(context)
         offset = context.get_discrete_state(self._offset).get_value()
-        if not offset.any():
+        if not any(offset.tolist()):
             output.set_value(X)
             return
         output.set_value(RigidTransform(X.rotation(), X.translation() + X.rotation().matrix() @ offset))

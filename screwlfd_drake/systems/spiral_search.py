@@ -246,11 +246,12 @@ class SpiralSearch(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def _update(self, context, state):
-        progress = _Progress.read(context, self._progress)
-        if self._enable.Eval(context)[0] != _ON:
-            if progress.running:
+        if self._enable.Eval(context)[0] != _ON:   # most ticks: read only `running`
+            if context.get_discrete_state(self._progress).GetAtIndex(0):
+                progress = _Progress.read(context, self._progress)
                 progress._replace(running=False).write(state, self._progress)
             return
+        progress = _Progress.read(context, self._progress)
         if not progress.running:
             self._begin(context, state)
             return
