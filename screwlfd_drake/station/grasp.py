@@ -47,6 +47,8 @@ class GraspManager:
         # (plant context, whether a weld is active in it): the last context
         # set_grasp wrote or sync polled (kept alive, so `is` identifies it).
         self._held = (None, False)
+        # (root context, its plant context, its hand context) of the last sync.
+        self._subcontexts = (None, None, None)
 
     def add_candidate(self, body, X_EH):
         """Creates the weld constraint for holding `body` at X_EH; before Finalize."""
@@ -91,8 +93,12 @@ class GraspManager:
 
     def sync(self, root_context):
         """Makes the constraints follow the hand's grasp command."""
-        plant_context = self._plant.GetMyMutableContextFromRoot(root_context)
-        want = self._grasped_port.Eval(self._hand.GetMyContextFromRoot(root_context))[0] > 0.5
+        root, plant_context, hand_context = self._subcontexts
+        if root is not root_context:
+            plant_context = self._plant.GetMyMutableContextFromRoot(root_context)
+            hand_context = self._hand.GetMyContextFromRoot(root_context)
+            self._subcontexts = (root_context, plant_context, hand_context)
+        want = self._grasped_port.Eval(hand_context)[0] > 0.5
         known, have = self._held
         if known is not plant_context:
             status = self._plant.GetConstraintActiveStatus
