@@ -202,9 +202,9 @@ class SkillSupervisor(LeafSystem):
         return self._inputs[name].Eval(context)[0] == _ON
 
     def _update(self, context, state):
-        # A tick that keeps the Phase says so: the Simulator then leaves the
-        # state alone instead of copying it back, which would invalidate every
-        # output and all that is computed from them downstream.
+        # A tick that keeps the Phase says so, so that the Simulator need not
+        # copy the state back. In a trial it copies anyway (the plant's own
+        # unrestricted update has them all applied); the controller alone gains.
         ph = context.get_abstract_state(self._phase).get_value()
         if ph.handover:
             new = ph._replace(handover=False, source=ph.pending_source, rewind=ph.pending_rewind)
