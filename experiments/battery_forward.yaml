@@ -9,4 +9,4 @@ demonstration:
   unfinished: 1.0
 randomization_seed: 1
 simulation:
-  duration_s: 60
+  duration_s: 150    # the search may take its whole 120 s (decisions V2)
