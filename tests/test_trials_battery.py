@@ -4,11 +4,9 @@ the seeded fixture error of randomization seed 1 (the bed 1.6 mm off across
 the cavity, which has 0.5 mm side clearance: the forward skill sets the cell
 down on the side wall's rim and finds the cavity by the spiral search).
 
-Known failures are marked `xfail(strict=True)` with the measured reason,
-so that they fail the suite as soon as they start passing (issue 5): all
-four pass at seed 1. Forward from the complete demonstration also runs at
-randomization seeds 0, 2, 3 and 4, whose bed errors differ (the cell lands
-straight in at 0, 2 and 4; on a rim at 1 and 3).
+All four pass at seed 1. Forward from the complete demonstration also runs
+at randomization seeds 0, 2, 3 and 4, whose bed errors differ (the cell
+lands straight in at 0, 2 and 4; on a rim at 1 and 3).
 """
 
 import pytest
@@ -31,15 +29,10 @@ def test_battery_trial(direction, unfinished):
     check(result, unfinished if direction == "forward" else 1.0)
 
 
-SEED_3 = pytest.mark.xfail(strict=True, reason=(
-    "measured: the bed is 4.1 mm off along and 5.1 mm across the cavity (the largest "
-    "error of seeds 0-4); the cell rests on the side wall's top, the set-down probe "
-    "refutes it (E24), and the spiral search does not reach the cavity 5 mm across "
-    "before the 60 s timeout (the press's friction holds the cell ~1.8 mm behind the "
-    "spiral; decisions F4b)"))
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [0, 2, pytest.param(3, marks=SEED_3), 4])
+@pytest.mark.parametrize("seed", [0, 2, 3, 4])
 def test_battery_forward_at_other_seeds(seed):
+    # Seed 3 (the bed 4.1 mm off along and 5.1 mm across the cavity) rests on
+    # the side wall's top and finds the cavity by the search: 86.0 s in the
+    # paper tables at b0920e7 (decisions F4b, V2).
     check(run_trial(experiment("battery", "forward", 1.0, seed)), 1.0)
