@@ -40,7 +40,8 @@ def test_novel_object_trial(task, direction):
 def test_a_cell_set_down_on_the_rim_is_probed_and_found_in_the_cavity():
     # Fixture seed 5: the 14500 first rests on the bed's rim, at the 18650's
     # demonstrated depth; E5 took it for the floor and timed out, the probe
-    # refutes it (decisions E24): completed in 27.6 s.
+    # refutes it (decisions E24): completed in 27.6 s (36.9 s with the
+    # closed-face cell of decisions F4b, in report/novel_objects).
     check(run_trial(experiment("novel_battery", "forward", seed=5)), 1.0)
 
 
