@@ -21,6 +21,7 @@ decisions V9).
 import ast
 import hashlib
 from functools import lru_cache
+from pathlib import Path
 
 import yaml
 
@@ -42,7 +43,7 @@ def task_model_files(task):
     own = list(getattr(t, "models", ()) or ())
     if getattr(t, "model_file", None):
         own.append(t.model_file)
-    return list(PANDA_MODELS) + [type(PANDA_MODELS[0])(p) for p in own]
+    return list(PANDA_MODELS) + [Path(p) for p in own]
 
 
 def _digest(named_files):
