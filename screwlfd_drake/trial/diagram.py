@@ -69,14 +69,17 @@ class TrialDiagram:
 
 
 def build_diagram(e: Experiment, skill, hardware=False, meshcat=None, lcm=None, q0=None,
-                  loopback=False) -> TrialDiagram:
-    """Station + controller + Cartesian-to-joint stage + loggers for one experiment."""
+                  loopback=False, task=None) -> TrialDiagram:
+    """Station + controller + Cartesian-to-joint stage + loggers for one experiment.
+
+    `task`: the simulated task object (default: a fresh `make_task(e.task)`),
+    e.g. a fixture variant the bench measures."""
     builder = DiagramBuilder()
     if hardware:
         station = make_station(builder, e.station, hardware=True, lcm=lcm, q0=q0,
                                loopback=loopback)
     else:
-        task = make_task(e.task)
+        task = task if task is not None else make_task(e.task)
         station = make_station(builder, e.station, task=task,
                                X_WO=task.randomize(np.random.default_rng(e.randomization_seed),
                                                   e.fixture_error_scale),
