@@ -215,7 +215,7 @@ def filter_collisions(plant, scene_graph, panda, held):
                   .ExcludeBetween(robot_set, held_set))
 
 
-def make_simulator(diagram, station, root_context=None):
+def make_simulator(diagram, station):
     """A Simulator for `diagram` (the station or a diagram containing it),
     initialised to the station's start state with the grasp monitor installed."""
     simulator = Simulator(diagram)
