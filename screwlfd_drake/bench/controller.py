@@ -7,7 +7,8 @@ modes (free space, contact, primitives) without a plant. Each tick is one
 `AdvanceTo(t + 1 ms)`, timed from outside: this is what the same diagram
 would cost per control cycle on hardware. The online screw adaptation
 (controller.adaptation, issue 13) is timed off and on, one after the other
-in the same run, on the peg's translations and on the screw's turns.
+in the same run, on the peg's translations and on the screw's turns, and
+its fit event alone with a full window (what it adds to the tick it lands on).
 """
 
 import dataclasses
@@ -19,14 +20,16 @@ from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from screwlfd_drake.controller.diagram import build_controller_for_skill
-from screwlfd_drake.controller.config import controller_config_for_task
+from screwlfd_drake.controller.config import AdaptationConfig, controller_config_for_task
 from screwlfd_drake.station.cartesian_stage import make_pose_to_joint_stage
 from screwlfd_drake.station.ik import solve_ik
 from screwlfd_drake.station.panda import Q_HOME, make_control_plant
 from screwlfd_drake.tasks import bundled_demonstration_path, make_task
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
+from screwlfd_drake.learning.screw_fit import Primitive
 from screwlfd_drake.learning.skill import learn
 from screwlfd_drake.systems.modes import SkillMode
+from screwlfd_drake.systems.online_screw_adaptation import OnlineScrewAdaptation
 from screwlfd_drake import geometry
 
 TITLE = "Controller cost per 1 ms tick (all LeafSystems but the plant)"
@@ -126,8 +129,47 @@ def run(quick=False):
 
 def _adaptation_rows(quick):
     """Median and p99 per primitive tick with the adaptation off and on, and
-    their ratio: on the peg's translations and on the screw's turns."""
-    return _adaptation_rows_of("peg", quick) + _adaptation_rows_of("screw", quick)
+    their ratio: on the peg's translations and on the screw's turns; then
+    the cost of one of its fit events with a full window."""
+    return (_adaptation_rows_of("peg", quick) + _adaptation_rows_of("screw", quick)
+            + _adaptation_event_rows(quick))
+
+
+def _adaptation_event_rows(quick):
+    """The adaptation's periodic update alone, fed a 0.36 rad/s screw at its
+    rate: the cost of each event once its window is full. The playbacks above
+    reach the fit in few ticks (a playback's primitive barely turns), so this
+    is the figure that says what the event adds to the tick it lands on."""
+    config = AdaptationConfig(enabled=True)
+    s, h = np.array([0.0, 0.0, 1.0]), 1.25e-3 / (2 * np.pi)
+    system = OnlineScrewAdaptation([Primitive("screw", s, np.zeros(3), h, 4 * np.pi, 35.0)],
+                                   config)
+    simulator = Simulator(system)
+    context = simulator.get_mutable_context()
+    fix = system.GetInputPort
+    fix("mode").FixValue(context, [float(SkillMode.PRIMITIVE)])
+    fix("primitive_index").FixValue(context, [0.0])
+    fix("primitive_epoch").FixValue(context, [1.0])
+    fix("axis_E").FixValue(context, np.array([0.0, 0.0, 1.0, -0.001, 0.0, 0.0]))
+    simulator.Initialize()
+    dt = 1.0 / config.rate_hz
+    full = int(round(config.window_s * config.rate_hz))
+    costs = []
+    for k in range(full + (25 if quick else 250)):
+        theta = 0.36 * dt * k
+        R = geometry.exp_so3(s * theta)
+        fix("X_WE_measured").FixValue(
+            context, geometry.to_rigid_transform(R, R @ [0.001, 0.0, 0.0] + h * theta * s))
+        start = time.thread_time()  # CPU time: one process's figure, whatever else runs
+        simulator.AdvanceTo((k + 1) * dt)
+        if k >= full:
+            costs.append(time.thread_time() - start)
+    us = 1e6 * np.array(costs)
+    ticks = int(round(1e3 / config.rate_hz))
+    return [(f"adaptation's fit event alone (window {full} poses, {config.fit_points} fit points, "
+             f"one event per {ticks} ticks), CPU median / max",
+             f"{np.median(us):.0f} / {us.max():.0f} us (spread over its ticks: "
+             f"{np.median(us) / ticks:.0f} us per tick)")]
 
 
 def _adaptation_rows_of(task, quick):

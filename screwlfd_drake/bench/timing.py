@@ -56,12 +56,13 @@ class CallbackTimer:
         self.clock = clock
         self.seconds = defaultdict(float)
         self.calls = defaultdict(int)
+        self.longest = defaultdict(float)  # the longest single call (exclusive), s
         self._stack = []
         self._patched = []
 
     def time(self, key, fn):
         """fn wrapped so that its exclusive wall time counts under `key`."""
-        stack, seconds, calls = self._stack, self.seconds, self.calls
+        stack, seconds, calls, longest = self._stack, self.seconds, self.calls, self.longest
         clock = self.clock
 
         def timed(*args, **kwargs):
@@ -71,8 +72,11 @@ class CallbackTimer:
                 return fn(*args, **kwargs)
             finally:
                 elapsed = clock() - start
-                seconds[key] += elapsed - stack.pop()
+                own = elapsed - stack.pop()
+                seconds[key] += own
                 calls[key] += 1
+                if own > longest[key]:
+                    longest[key] = own
                 if stack:
                     stack[-1] += elapsed
         return timed
@@ -95,6 +99,7 @@ class CallbackTimer:
     def reset(self):
         self.seconds.clear()
         self.calls.clear()
+        self.longest.clear()
 
     @property
     def total_s(self):
@@ -110,4 +115,5 @@ class CallbackTimer:
         per_call = (self.clock() - start) / n
         self.seconds.pop("_probe")
         self.calls.pop("_probe")
+        self.longest.pop("_probe")
         return per_call * sum(self.calls.values())

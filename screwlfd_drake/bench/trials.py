@@ -158,7 +158,8 @@ def _python_rows(label, run):
         if seconds >= _SHOWN_SHARE * run.cpu_s:
             rows.append((f"{label}:   {key}",
                          f"{100 * seconds / run.cpu_s:.1f} % ({per_step * seconds:.0f} us per step, "
-                         f"{run.timer.calls[key] / (run.sim_s * 1e3):.1f} calls per step)"))
+                         f"{run.timer.calls[key] / (run.sim_s * 1e3):.1f} calls per step, "
+                         f"longest call {1e6 * run.timer.longest[key]:.0f} us)"))
     return rows
 
 
