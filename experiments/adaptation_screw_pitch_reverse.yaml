@@ -20,3 +20,6 @@ learning:
 controller:
   adaptation:
     enabled: true
+# A weld every degree round the head, not the task's 15 (decisions S8).
+station:
+  grasp_step_deg: 1.0

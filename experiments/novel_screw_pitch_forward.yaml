@@ -12,3 +12,6 @@ demonstration:
 randomization_seed: 1
 simulation:
   duration_s: 200
+# A weld every degree round the head, not the task's 15 (decisions S8).
+station:
+  grasp_step_deg: 1.0

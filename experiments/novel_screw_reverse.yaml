@@ -14,3 +14,6 @@ simulation:
   # Five turns to back out, not the M8's four: 4.08 turns took 152.6 s there,
   # this one's five (seed 1) 189.9 s.
   duration_s: 250
+# A weld every degree round the head, not the task's 15 (decisions S8).
+station:
+  grasp_step_deg: 1.0

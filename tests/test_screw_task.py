@@ -1,9 +1,12 @@
-"""ScrewTask: grasp candidates around the axis, start poses, randomized threads."""
+"""ScrewTask: grasp candidates around the axis (and the station's 1 deg ring), start poses, randomized threads."""
 
 import numpy as np
 import pytest
 
+from screwlfd_drake.errors import UserError
 from screwlfd_drake.teacher.recorder import set_start_state
+from screwlfd_drake.station.config import StationConfig, check_station_config
+from screwlfd_drake.station.grasp import ring_grasp_poses
 from screwlfd_drake.station.sim_station import build_sim_station
 from screwlfd_drake.tasks.screw import GRASP_STEP_DEG, ScrewTask
 
@@ -52,3 +55,39 @@ def test_reverse_trial_starts_tight_in_the_hand():
     assert task.fixture.threads_remaining(plant, pc) == pytest.approx(0.0)
     assert len(station.grasp.active(pc)) == 1
     assert task.forward_success(plant, pc) and not task.reverse_success(plant, pc)
+
+
+def test_a_ring_of_grasp_poses_fills_in_to_the_step_and_keeps_its_own():
+    poses = ScrewTask().grasp_poses()
+    ring = ring_grasp_poses(poses, 1.0)
+    assert len(ring) == 360
+    for k, X in enumerate(poses):
+        np.testing.assert_allclose(ring[15 * k].GetAsMatrix4(), X.GetAsMatrix4(), atol=1e-12)
+    step = (ring[0].inverse() @ ring[1]).rotation().ToAngleAxis().angle()
+    assert step == pytest.approx(np.deg2rad(1.0))
+    assert ring_grasp_poses(poses, 0.0) == poses
+    assert ring_grasp_poses(poses[:1], 1.0) == poses[:1]
+    assert len(ring_grasp_poses(poses[:5], 1.0)) == 5     # not a ring: as it is
+    with pytest.raises(ValueError, match="cannot be filled in every 7 deg"):
+        ring_grasp_poses(poses, 7.0)
+
+
+def test_with_one_degree_welds_a_close_finds_one_within_half_a_degree():
+    # The regrasp that failed (decisions S8) closed 3.84 deg off the 15 deg ring.
+    for step, worst in ((0.0, 3.84), (1.0, 0.5)):
+        task = ScrewTask(threads_remaining=2.0)
+        station = build_sim_station(task, config=StationConfig(grasp_step_deg=step))
+        assert len(station.grasp.candidates) == (24 if step == 0 else 360)
+        context = station.diagram.CreateDefaultContext()
+        set_start_state(station, context)
+        plant, pc = station.plant, station.plant_context(context)
+        task.fixture.set_threads_remaining(plant, pc, 2.0 - 3.84 / 360)   # turned 3.84 deg in
+        nearest = station.grasp.nearest(pc)
+        X_EH = plant.CalcRelativeTransform(pc, station.panda.frame_E, task.fixture.screw.body_frame())
+        off = np.rad2deg((nearest.X_EH.inverse() @ X_EH).rotation().ToAngleAxis().angle())
+        assert off == pytest.approx(worst, abs=0.02) if step == 0 else off <= worst + 1e-6
+
+
+def test_a_bad_grasp_step_is_named():
+    with pytest.raises(UserError, match="station.grasp_step_deg: must be 0"):
+        check_station_config(StationConfig(grasp_step_deg=0.05))

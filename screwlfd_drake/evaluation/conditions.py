@@ -143,6 +143,9 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  # Rows before it took a set-down at the demonstrated depth
                  # without a probe (E24).
                  ("controller", "spiral", "set_down_probe_radius_m"): 0.0,
+                 # Rows before it grasped the screw on the task's 15 deg ring
+                 # of welds (decisions S8).
+                 ("station", "grasp_step_deg"): 0.0,
                  ("controller", "spiral", "set_down_probe_duration_s"):
                      SpiralSearchConfig().set_down_probe_duration_s,
                  ("controller", "spiral", "set_down_confined_fraction"):

@@ -102,6 +102,13 @@ class StationConfig:
     joint_velocity_feedforward: bool = False
     finger_stiffness: float = 500.0
     finger_damping: float = 20.0
+    # A task's grasp poses that form a ring about one axis of the held body
+    # (the screw's, every 15 deg) get one weld per grasp_step_deg instead
+    # (station/grasp.ring_grasp_poses); 0: the task's own. A close snaps the
+    # hand onto the nearest weld, and near the screw's stop a 3.8 deg snap
+    # tripped the twist limit (decisions S8). The screws' experiments set 1;
+    # the teacher's recordings were made with the task's own.
+    grasp_step_deg: float = 0.0
     ft_sensor: FtSensorConfig = field(default_factory=FtSensorConfig)
     # The real station's settings (make_station(..., hardware=True)).
     hardware: HardwareStationConfig = field(default_factory=HardwareStationConfig)
@@ -151,6 +158,9 @@ def check_station_config(c: StationConfig, label="station") -> StationConfig:
     if len(c.joint_stiffness) != 7 or len(c.joint_damping) != 7:
         bad("joint_stiffness" if len(c.joint_stiffness) != 7 else "joint_damping",
             "expected 7 numbers, one per arm joint")
+    if c.grasp_step_deg != 0 and not 0.1 <= c.grasp_step_deg <= 90:
+        bad("grasp_step_deg", f"must be 0 (the task's grasp poses) or in [0.1, 90] deg, "
+            f"got {c.grasp_step_deg:g}")
     ft = c.ft_sensor
     for name in ("force_noise_std", "torque_noise_std", "lowpass_cutoff_hz"):
         at_least(f"ft_sensor.{name}", getattr(ft, name))

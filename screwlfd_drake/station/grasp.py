@@ -13,8 +13,12 @@ which may. Call `install(simulator)` once the simulator exists. Listeners
 e.g. the F/T sensor, which compensates the held object's weight at its grasp
 pose while it is held.
 
+`ring_grasp_poses` fills a task's ring of grasp poses in to a finer step
+(StationConfig.grasp_step_deg: the screws' trials hold the head at any whole
+degree, 360 welds).
+
 `sync` runs every step, so it does not poll every constraint (a screw has
-~24): `set_grasp` is the only writer of the constraints' status, and it
+24 or 360): `set_grasp` is the only writer of the constraints' status, and it
 records whether it left one active, with the plant context it wrote. A
 context it has not written (a new one: every weld is active by default) is
 polled once.
@@ -23,7 +27,8 @@ polled once.
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RigidTransform, RotationMatrix
 
 
 @dataclass
@@ -31,6 +36,34 @@ class GraspCandidate:
     constraint_id: object
     body: object              # the held body
     X_EH: RigidTransform      # its pose in E while this constraint is active
+
+
+def ring_grasp_poses(poses, step_deg):
+    """`poses` (X_EH, in order) filled in to one every `step_deg` where they
+    form a ring: each the one before turned by the same angle about the same
+    axis through H's origin, the last turning back to the first. Anything
+    else, or step_deg 0, is returned as it is; ValueError if the ring's step
+    is not a whole multiple of step_deg.
+
+    X_EH_j = X_EH_0 R_H(a, j step) with R_H the rotation about the ring's
+    axis a in H: the hand held at any angle round the object."""
+    if step_deg <= 0 or len(poses) < 2:
+        return list(poses)
+    steps = [poses[k].inverse() @ poses[(k + 1) % len(poses)] for k in range(len(poses))]
+    first = steps[0]
+    ring = all(np.allclose(d.GetAsMatrix4(), first.GetAsMatrix4(), atol=1e-9) for d in steps)
+    if not ring or np.linalg.norm(first.translation()) > 1e-9:
+        return list(poses)
+    axis_angle = first.rotation().ToAngleAxis()
+    n = len(poses) * axis_angle.angle() / (2 * np.pi)
+    per = np.rad2deg(axis_angle.angle()) / step_deg
+    if abs(n - 1) > 1e-6 or abs(per - round(per)) > 1e-6:
+        raise ValueError(f"grasp ring of {np.rad2deg(axis_angle.angle()):g} deg steps cannot be "
+                         f"filled in every {step_deg:g} deg")
+    count = int(round(360.0 / step_deg))
+    return [poses[0] @ RigidTransform(RotationMatrix(AngleAxis(np.deg2rad(step_deg) * j,
+                                                               axis_angle.axis())))
+            for j in range(count)]
 
 
 class GraspManager:

@@ -27,7 +27,7 @@ from pydrake.systems.primitives import DiscreteDerivative, MatrixGain, Multiplex
 from screwlfd_drake.station.config import StationConfig
 from screwlfd_drake.station.ee_pose import EndEffectorPose
 from screwlfd_drake.station.ft_sensor import FtSensor
-from screwlfd_drake.station.grasp import GraspManager
+from screwlfd_drake.station.grasp import GraspManager, ring_grasp_poses
 from screwlfd_drake.station.hand import HandDriver
 from screwlfd_drake.station.ik import solve_ik
 from screwlfd_drake.station.replay import stage_task
@@ -97,7 +97,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
     task.add_to_plant(plant, X_WO, props)
     grasp = GraspManager(plant, panda.frame_E)
     held = task.held_bodies(plant)
-    for X_EH in task.grasp_poses():
+    for X_EH in ring_grasp_poses(task.grasp_poses(), config.grasp_step_deg):
         grasp.add_candidate(held[0], X_EH)
     set_panda_gains(plant, panda, config)
     plant.Finalize()
