@@ -68,7 +68,7 @@ def test_a_ring_of_grasp_poses_fills_in_to_the_step_and_keeps_its_own():
     assert ring_grasp_poses(poses, 0.0) == poses
     assert ring_grasp_poses(poses[:1], 1.0) == poses[:1]
     assert len(ring_grasp_poses(poses[:5], 1.0)) == 5     # not a ring: as it is
-    with pytest.raises(ValueError, match="cannot be filled in every 7 deg"):
+    with pytest.raises(UserError, match="grasp_step_deg: .* cannot be filled in every 7 deg"):
         ring_grasp_poses(poses, 7.0)
 
 

@@ -30,6 +30,8 @@ import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RotationMatrix
 
+from screwlfd_drake.errors import UserError
+
 
 @dataclass
 class GraspCandidate:
@@ -42,8 +44,8 @@ def ring_grasp_poses(poses, step_deg):
     """`poses` (X_EH, in order) filled in to one every `step_deg` where they
     form a ring: each the one before turned by the same angle about the same
     axis through H's origin, the last turning back to the first. Anything
-    else, or step_deg 0, is returned as it is; ValueError if the ring's step
-    is not a whole multiple of step_deg.
+    else, or step_deg 0, is returned as it is; UserError (naming
+    station.grasp_step_deg) if the ring's step is not a whole multiple of it.
 
     X_EH_j = X_EH_0 R_H(a, j step) with R_H the rotation about the ring's
     axis a in H: the hand held at any angle round the object."""
@@ -55,11 +57,12 @@ def ring_grasp_poses(poses, step_deg):
     if not ring or np.linalg.norm(first.translation()) > 1e-9:
         return list(poses)
     axis_angle = first.rotation().ToAngleAxis()
-    n = len(poses) * axis_angle.angle() / (2 * np.pi)
+    turns = len(poses) * axis_angle.angle() / (2 * np.pi)
     per = np.rad2deg(axis_angle.angle()) / step_deg
-    if abs(n - 1) > 1e-6 or abs(per - round(per)) > 1e-6:
-        raise ValueError(f"grasp ring of {np.rad2deg(axis_angle.angle()):g} deg steps cannot be "
-                         f"filled in every {step_deg:g} deg")
+    if abs(turns - 1) > 1e-6 or abs(per - round(per)) > 1e-6:
+        raise UserError(f"station.grasp_step_deg: the task's grasp ring of "
+                        f"{np.rad2deg(axis_angle.angle()):g} deg steps cannot be filled in "
+                        f"every {step_deg:g} deg")
     count = int(round(360.0 / step_deg))
     return [poses[0] @ RigidTransform(RotationMatrix(AngleAxis(np.deg2rad(step_deg) * j,
                                                                axis_angle.axis())))
