@@ -117,8 +117,12 @@ class GraspManager:
 
     def nearest(self, plant_context):
         best, best_cost = None, np.inf
+        X_EB_of = {}    # a screw's 360 candidates share one body
         for c in self.candidates:
-            X_EB = self._plant.CalcRelativeTransform(plant_context, self._frame_E, c.body.body_frame())
+            X_EB = X_EB_of.get(c.body.index())
+            if X_EB is None:
+                X_EB = X_EB_of[c.body.index()] = self._plant.CalcRelativeTransform(
+                    plant_context, self._frame_E, c.body.body_frame())
             X_err = c.X_EH.inverse() @ X_EB
             dist = np.linalg.norm(X_err.translation())
             angle = abs(X_err.rotation().ToAngleAxis().angle())
