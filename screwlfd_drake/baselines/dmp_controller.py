@@ -7,6 +7,10 @@ same under the 6D admittance correction. Both stop at the demonstrated end,
 which is why they cannot finish a task from an unfinished demonstration.
 Wrench limits are the same as ours. Differences from the paper, ours: no
 spiral search (the paper gives the baselines the same search as ours).
+The hand opens and closes as the demonstration's gripper channel did, on
+the DMP's clock (HandSchedule; the screw's regrasps), unless
+`supervisor.dmp_replay_gripper` is off, which keeps it closed throughout
+(the rows before decisions D5).
 
 The controller has the ports of `controller.build_controller` that a trial
 reads: in X_WE_measured, wrench_E_measured; out X_WE_command, hand.command,
@@ -24,6 +28,7 @@ from screwlfd_drake.learning.config import LearningConfig
 from screwlfd_drake.learning.dmp import CartesianDmp
 from screwlfd_drake.systems.cartesian_admittance import CartesianAdmittance
 from screwlfd_drake.systems.dmp_source import DmpSource
+from screwlfd_drake.systems.hand_schedule import HandSchedule, hand_schedule
 from screwlfd_drake.systems.wrench_safety import WrenchSafety
 
 
@@ -38,8 +43,19 @@ def learn_whole_dmp(trace, direction, config=None):
     return CartesianDmp.learn(t, p, quat, cfg.dmp)
 
 
-def build_dmp_controller(dmp, with_admittance, config):
-    """The baseline controller Diagram around `dmp` (ControllerConfig `config`)."""
+def whole_demonstration_hand_schedules(trace):
+    """{"forward": ..., "reverse": ...} switch lists of the demonstration's
+    gripper channel on the whole-demonstration DMPs' clocks; {} if it has no
+    channel or never opens (the hand stays closed anyway)."""
+    closed = trace.demo.gripper_closed
+    if closed is None or np.all(np.asarray(closed) > 0.5):
+        return {}
+    return {d: hand_schedule(trace.demo.t, closed, d) for d in ("forward", "reverse")}
+
+
+def build_dmp_controller(dmp, with_admittance, config, schedule=None):
+    """The baseline controller Diagram around `dmp` (ControllerConfig `config`);
+    `schedule` the hand's (hand_schedule), None or replay off: always closed."""
     dt = config.timestep_s
     b = DiagramBuilder()
     supervisor = b.AddNamedSystem("supervisor", DmpBaselineSupervisor(
@@ -59,8 +75,13 @@ def build_dmp_controller(dmp, with_admittance, config):
     b.ExportOutput(admittance.GetOutputPort("X_WE_command"), "X_WE_command")
     b.ExportOutput(supervisor.GetOutputPort("mode"), "mode")
     b.ExportOutput(supervisor.GetOutputPort("end_reason"), "end_reason")
-    closed = b.AddNamedSystem("hand_closed", ConstantVectorSource(np.ones(1)))
-    b.ExportOutput(closed.get_output_port(), "hand.command")
+    if schedule and config.supervisor.dmp_replay_gripper:
+        hand = b.AddNamedSystem("hand_schedule", HandSchedule(schedule, dt))
+        b.Connect(supervisor.GetOutputPort("dmp_enable"), hand.GetInputPort("enable"))
+        b.ExportOutput(hand.GetOutputPort("hand.command"), "hand.command")
+    else:
+        closed = b.AddNamedSystem("hand_closed", ConstantVectorSource(np.ones(1)))
+        b.ExportOutput(closed.get_output_port(), "hand.command")
     zero = b.AddNamedSystem("no_primitives", ConstantVectorSource(np.zeros(1)))
     b.ExportOutput(zero.get_output_port(), "primitive_index")
     b.ExportOutput(zero.get_output_port(), "theta")

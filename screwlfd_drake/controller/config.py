@@ -209,6 +209,10 @@ class SupervisorConfig:
     # (the forward's last, cut or run past it) and the last (it ends at
     # release: an object longer than demonstrated) are unbounded. 0 disables.
     intermediate_bound_factor: float = 2.0
+    # The DMP baselines: open and close the hand as the demonstration's
+    # gripper channel did (the screw's regrasps; decisions D5). False keeps it
+    # closed throughout, as the rows before D5 ran.
+    dmp_replay_gripper: bool = True
 
 
 @dataclass

@@ -154,7 +154,9 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("station", "ft_sensor", "tare_hand_open_in_contact"): False,
                  # Rows before it started each grasp interval at the last
                  # one's desired pose (E25).
-                 ("controller", "regrasp", "reanchor_along_axis"): False}
+                 ("controller", "regrasp", "reanchor_along_axis"): False,
+                 # Rows before it kept the DMP baselines' hand closed (D5).
+                 ("controller", "supervisor", "dmp_replay_gripper"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"),
                  ("controller", "probing", "unsigned_load"),
@@ -175,6 +177,10 @@ _CONTACT_START_ONLY = (("station", "ft_sensor", "tare_hand_open_in_contact"),)
 
 # Read only by the primitives of a task that regrasps.
 _REGRASP_ONLY = (("controller", "regrasp", "reanchor_along_axis"),)
+
+# Read only by the DMP baselines of a task that regrasps (the only
+# demonstrations whose gripper opens).
+_DMP_REGRASP_ONLY = (("controller", "supervisor", "dmp_replay_gripper"),)
 
 # Read only by the forward spiral search of a task that starts in free space.
 _SEARCH_ONLY = (("controller", "spiral", "set_down_probe_radius_m"),
@@ -208,6 +214,7 @@ def key_dict(experiment: dict):
                 or dmp and path in _PRIMITIVES_ONLY or free_start and path in _CONTACT_START_ONLY
                 or baseline and path in _OURS_ONLY
                 or (dmp or not regrasps) and path in _REGRASP_ONLY
+                or not (dmp and regrasps) and path in _DMP_REGRASP_ONLY
                 or (not forward or dmp or not free_start) and path in _SEARCH_ONLY):
             parent.pop(path[-1], None)
     # The world's models, where they are not the ones every row before had.

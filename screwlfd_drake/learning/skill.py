@@ -52,7 +52,9 @@ class Skill:
     alignment_cosine its cosine, approach_axis_E the approach direction in
     the EE frame at onset. primitives: the contact phase in order, each in
     its own start frame. provenance: where it came from (demo, samples,
-    segments, timings).
+    segments, timings). hand_schedules: the DMP baselines' gripper replay
+    per direction ({"forward": [(s, closed), ...], "reverse": ...},
+    systems/hand_schedule.py); empty for ours and without a gripper channel.
     """
 
     forward_dmp: Optional[CartesianDmp]
@@ -65,6 +67,7 @@ class Skill:
     primitives: list
     sample_rate_hz: float
     provenance: dict = field(default_factory=dict)
+    hand_schedules: dict = field(default_factory=dict)
 
     def X_WE_contact(self):
         """The contact-onset pose as a RigidTransform."""
@@ -93,6 +96,9 @@ class Skill:
             "forward_dmp": None if self.forward_dmp is None else self.forward_dmp.to_dict(),
             "reverse_dmp": None if self.reverse_dmp is None else self.reverse_dmp.to_dict(),
             "provenance": _plain(self.provenance),
+            **({"hand_schedules": {k: [[float(a), float(b)] for a, b in v]
+                                   for k, v in self.hand_schedules.items()}}
+               if self.hand_schedules else {}),
         }
 
     @classmethod
@@ -123,11 +129,14 @@ class Skill:
             rev = None if d.get("reverse_dmp") is None else CartesianDmp.from_dict(d["reverse_dmp"])
             where = "sample_rate_hz"
             rate = float(d["sample_rate_hz"])
+            where = "hand_schedules"
+            hands = {k: [(float(a), float(b)) for a, b in v]
+                     for k, v in (d.get("hand_schedules") or {}).items()}
             return cls(forward_dmp=fwd, reverse_dmp=rev, contact_p=contact_p,
                        contact_quat=contact_quat, needs_alignment=bool(c["needs_alignment"]),
                        alignment_cosine=float(c["alignment_cosine"]), approach_axis_E=axis,
                        primitives=prims, sample_rate_hz=rate,
-                       provenance=d.get("provenance") or {})
+                       provenance=d.get("provenance") or {}, hand_schedules=hands)
         except KeyError as e:
             raise UserError(f"{source}: {where}: missing key {e.args[0]!r}") from None
         except (TypeError, ValueError) as e:

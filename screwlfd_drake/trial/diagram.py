@@ -39,7 +39,8 @@ def build_method_controller(skill, e: Experiment):
                             "(learn_experiment_skill), not one learned for "
                             f"{skill.provenance.get('method', 'ours')}")
         dmp = skill.forward_dmp if e.direction == "forward" else skill.reverse_dmp
-        return build_dmp_controller(dmp, e.method == "dmp_admittance", e.controller)
+        return build_dmp_controller(dmp, e.method == "dmp_admittance", e.controller,
+                                    skill.hand_schedules.get(e.direction))
     config = e.controller
     if e.method != "ours":   # the online adaptation is ours: a baseline never runs it
         config = dataclasses.replace(config, adaptation=dataclasses.replace(

@@ -23,7 +23,8 @@ pose: X_W_target_new * X_W_target_demo^-1 applied to its world-frame parts
 
 import dataclasses
 
-from screwlfd_drake.baselines.dmp_controller import learn_whole_dmp
+from screwlfd_drake.baselines.dmp_controller import (learn_whole_dmp,
+                                                     whole_demonstration_hand_schedules)
 from screwlfd_drake.baselines.twist_primitives import twist_skill
 from screwlfd_drake.demonstrations.demonstration import load_demonstration
 from screwlfd_drake.demonstrations.editing import truncate
@@ -61,7 +62,8 @@ def learn_experiment_skill(e: Experiment, demo=None, return_trace=False):
         skill = twist_skill(skill, trace)
     elif e.method in DMP_METHODS:
         skill = dataclasses.replace(skill, forward_dmp=learn_whole_dmp(trace, "forward"),
-                                    reverse_dmp=learn_whole_dmp(trace, "reverse"))
+                                    reverse_dmp=learn_whole_dmp(trace, "reverse"),
+                                    hand_schedules=whole_demonstration_hand_schedules(trace))
     if demonstrated_task(e.task) != e.task:
         skill = retarget(skill, make_task(demonstrated_task(e.task)).default_object_pose(),
                          make_task(e.task).default_object_pose(),
