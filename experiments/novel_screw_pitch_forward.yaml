@@ -12,6 +12,7 @@ demonstration:
 randomization_seed: 1
 simulation:
   duration_s: 200
-# A weld every degree round the head, not the task's 15 (decisions S8).
+# The hand holds the head where it closes, not snapped onto one of the
+# task's grasp poses (decisions S9; S8 before it).
 station:
-  grasp_step_deg: 1.0
+  grasp_where_closed: true

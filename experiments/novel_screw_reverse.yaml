@@ -14,6 +14,7 @@ simulation:
   # Five turns to back out, not the M8's four: 4.08 turns took 152.6 s there,
   # this one's five (seed 1) 189.9 s.
   duration_s: 250
-# A weld every degree round the head, not the task's 15 (decisions S8).
+# The hand holds the head where it closes, not snapped onto one of the
+# task's grasp poses (decisions S9; S8 before it).
 station:
-  grasp_step_deg: 1.0
+  grasp_where_closed: true

@@ -39,11 +39,12 @@ def _load(tmp_path, text):
     return load_sweep(path)[1]
 
 
-def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True, models=True, welds=True,
+def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True, models=True, grip=True,
                  gripper=True):
     """The sweep's jobs as planned with E24's probe, E25's re-anchoring,
-    F4b's battery models (today's, or those every row before had), S8's
-    1 deg screw welds and D5's gripper replay of the DMP baselines on or off."""
+    F4b's battery models (today's, or those every row before had), the
+    screws held where the hand closes (S9; off: S8's 1 deg welds) and D5's
+    gripper replay of the DMP baselines on or off."""
     from screwlfd_drake.evaluation import conditions
     original = trial_sweep._task_experiment
 
@@ -53,8 +54,8 @@ def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True, models=True, wel
             e.controller.spiral.set_down_probe_radius_m = 0.0
         if not reanchor:
             e.controller.regrasp.reanchor_along_axis = False
-        if not welds:
-            e.station.grasp_step_deg = 0.0
+        if not grip and e.station.grasp_where_closed:
+            e.station.grasp_where_closed, e.station.grasp_step_deg = False, 1.0
         if not gripper:
             e.controller.supervisor.dmp_replay_gripper = False
         return e
@@ -73,8 +74,8 @@ def test_new_execution_rules_key_again_only_the_rows_that_read_them(monkeypatch)
     # the tasks that start in free space; the re-anchoring after a regrasp
     # (E25) only the rows of those methods on the screw, the task that
     # regrasps; the battery's closed-face models (F4b) every battery row; the
-    # 1 deg welds (S8) every screw row; the DMP baselines' gripper replay
-    # (D5) their screw rows.
+    # grip where the hand closes (S9, after S8's 1 deg welds) every screw
+    # row; the DMP baselines' gripper replay (D5) their screw rows.
     # Every committed row of report/paper_tables has the key of one of the
     # combinations.
     rows = [json.loads(line) for line in
@@ -84,20 +85,20 @@ def test_new_execution_rules_key_again_only_the_rows_that_read_them(monkeypatch)
              for flags in itertools.product((True, False), repeat=5)}
     assert {r["key"] for r in rows} <= {j.key for jobs in plans.values() for j in jobs}
     today = plans[True, True, True, True, True]
-    no_probe, no_reanchor, old_models, old_welds, no_gripper = (
+    no_probe, no_reanchor, old_models, old_grip, no_gripper = (
         plans[False, True, True, True, True], plans[True, False, True, True, True],
         plans[True, True, False, True, True], plans[True, True, True, False, True],
         plans[True, True, True, True, False])
     primitives = ("ours", "dmp_twist_admittance")
-    for job, probe_off, reanchor_off, models_off, welds_off, gripper_off in zip(
-            today, no_probe, no_reanchor, old_models, old_welds, no_gripper):
+    for job, probe_off, reanchor_off, models_off, grip_off, gripper_off in zip(
+            today, no_probe, no_reanchor, old_models, old_grip, no_gripper):
         method, task, direction = job.cell[:3]
         assert job.cell == probe_off.cell == reanchor_off.cell == models_off.cell
         assert (job.key != probe_off.key) == (direction == "forward" and method in primitives
                                               and task != "screw")
         assert (job.key != reanchor_off.key) == (method in primitives and task == "screw")
         assert (job.key != models_off.key) == (task == "battery")
-        assert (job.key != welds_off.key) == (task == "screw")
+        assert (job.key != grip_off.key) == (task == "screw")
         assert (job.key != gripper_off.key) == (task == "screw" and method in ("dmp", "dmp_admittance"))
     assert all("condition" not in base_row(j) for j in today[:3])
 

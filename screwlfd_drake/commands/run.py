@@ -114,7 +114,7 @@ def run(args):
     if args.json:
         summary = {k: getattr(result, k) for k in (
             "success", "reason", "duration_s", "peak_force_N", "peak_torque_Nm",
-            "theta_reached", "theta_demonstrated", "wall_time_s", "fault")}
+            "theta_reached", "theta_demonstrated", "wall_time_s", "fault", "close_offsets")}
         print(json.dumps(summary))
     else:
         print(f"{e.task} {e.direction}: {result.summary()}")

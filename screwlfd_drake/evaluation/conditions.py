@@ -146,6 +146,8 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  # Rows before it grasped the screw on the task's 15 deg ring
                  # of welds (decisions S8).
                  ("station", "grasp_step_deg"): 0.0,
+                 # Rows before it snapped the hand onto a grasp pose (S9).
+                 ("station", "grasp_where_closed"): False,
                  ("controller", "spiral", "set_down_probe_duration_s"):
                      SpiralSearchConfig().set_down_probe_duration_s,
                  ("controller", "spiral", "set_down_confined_fraction"):

@@ -201,6 +201,9 @@ def run_one(job: Job):
                    theta_reached=" ".join(f"{x:.4g}" for x in r.theta_reached),
                    theta_demonstrated=" ".join(f"{x:.4g}" for x in r.theta_demonstrated),
                    wall_time_s=round(r.wall_time_s, 1))
+        if r.close_offsets:   # the regrasping tasks': how far each close was off
+            row.update(close_offset_max_mm=round(max(o[0] for o in r.close_offsets), 3),
+                       close_offset_max_deg=round(max(o[1] for o in r.close_offsets), 2))
     except Exception as e:  # a trial that crashes is a failed trial with its reason
         row.update(success=False, reason=f"error: {type(e).__name__}: {e}"[:300])
     row.update(host=socket.gethostname(), finished_at=_now())

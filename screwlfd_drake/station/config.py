@@ -109,6 +109,12 @@ class StationConfig:
     # tripped the twist limit (decisions S8). The screws' experiments set 1;
     # the teacher's recordings were made with the task's own.
     grasp_step_deg: float = 0.0
+    # The hand holds the object where it closes (a grip body locked at the
+    # hand's pose, station/grasp.py), not snapped onto the nearest grasp pose;
+    # those then only bound where a close takes hold. A close 1.25 mm along
+    # the screw's axis from its grasp pose snapped at 231 N (decisions S9).
+    # The screws' experiments set it; the teacher records without.
+    grasp_where_closed: bool = False
     ft_sensor: FtSensorConfig = field(default_factory=FtSensorConfig)
     # The real station's settings (make_station(..., hardware=True)).
     hardware: HardwareStationConfig = field(default_factory=HardwareStationConfig)

@@ -17,6 +17,14 @@ pose while it is held.
 (StationConfig.grasp_step_deg: the screws' trials hold the head at any whole
 degree, 360 welds).
 
+`where_closed` (StationConfig.grasp_where_closed, decisions S9): the hand
+holds the object where it closes, as fingers on a knurled head do, not
+snapped onto the nearest grasp pose. Each held body B gets a massless-ish
+grip body G on a floating joint, and one weld E = G. A close within reach
+of a grasp pose (the same `nearest` rule) first sets the joint to
+X_BG = X_BE (now), locks it, then activates the weld: no error to pull in.
+The grasp poses then only say where a close takes hold.
+
 `sync` runs every step, so it does not poll every constraint (a screw has
 24 or 360): `set_grasp` is the only writer of the constraints' status, and it
 records whether it left one active, with the plant context it wrote. A
@@ -29,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.tree import QuaternionFloatingJoint, SpatialInertia
 
 from screwlfd_drake.errors import UserError
 
@@ -73,9 +82,16 @@ class GraspManager:
     max_distance_m = 0.01
     max_angle_rad = np.deg2rad(20)
 
-    def __init__(self, plant, frame_E):
+    grip_mass_kg = 1e-4
+
+    def __init__(self, plant, frame_E, where_closed=False):
         self._plant = plant
         self._frame_E = frame_E
+        self._where_closed = where_closed
+        self._grips = {}    # held body index -> (grip joint, its weld's constraint id)
+        # Per close that took hold: (mm, deg) from the grasp pose it was
+        # matched to; with welds, how far the weld pulled the hand (a trial's row).
+        self.close_offsets = []
         self.candidates: list[GraspCandidate] = []
         self._grasped_port = None
         self._hand = None
@@ -87,10 +103,25 @@ class GraspManager:
         self._subcontexts = (None, None, None)
 
     def add_candidate(self, body, X_EH):
-        """Creates the weld constraint for holding `body` at X_EH; before Finalize."""
+        """Creates the weld constraint for holding `body` at X_EH (where_closed:
+        the body's one grip weld, made once); before Finalize."""
         E = self._frame_E
-        cid = self._plant.AddWeldConstraint(E.body(), E.GetFixedPoseInBodyFrame() @ X_EH,
-                                            body, RigidTransform())
+        if not self._where_closed:
+            cid = self._plant.AddWeldConstraint(E.body(), E.GetFixedPoseInBodyFrame() @ X_EH,
+                                                body, RigidTransform())
+        elif body.index() in self._grips:
+            cid = self._grips[body.index()][1]
+        else:
+            grip = self._plant.AddRigidBody(f"{body.name()}_grip", body.model_instance(),
+                                            SpatialInertia.SolidSphereWithMass(
+                                                self.grip_mass_kg, 1e-3))
+            joint = self._plant.AddJoint(QuaternionFloatingJoint(
+                f"{body.name()}_grip", body.body_frame(), grip.body_frame()))
+            # A new context's weld is active: G starts at the first grasp pose.
+            joint.SetDefaultPose(X_EH.inverse())
+            cid = self._plant.AddWeldConstraint(E.body(), E.GetFixedPoseInBodyFrame(),
+                                                grip, RigidTransform())
+            self._grips[body.index()] = (joint, cid)
         self.candidates.append(GraspCandidate(cid, body, X_EH))
 
     def set_command_port(self, grasped_port):
@@ -102,21 +133,42 @@ class GraspManager:
         self._listeners.append(on_grasp)
 
     def active(self, plant_context):
-        return [c for c in self.candidates
-                if self._plant.GetConstraintActiveStatus(plant_context, c.constraint_id)]
+        """The grasps held in `plant_context` (where_closed: at the pose it closed at)."""
+        status = self._plant.GetConstraintActiveStatus
+        if not self._where_closed:
+            return [c for c in self.candidates if status(plant_context, c.constraint_id)]
+        return [GraspCandidate(cid, self._plant.get_body(b),
+                               joint.GetPose(plant_context).inverse())
+                for b, (joint, cid) in self._grips.items() if status(plant_context, cid)]
+
+    def _constraint_ids(self):
+        if self._where_closed:
+            return [cid for _, cid in self._grips.values()]
+        return [c.constraint_id for c in self.candidates]
 
     def set_grasp(self, plant_context, candidate=None, root_context=None):
         """Activates exactly `candidate` (None: release all); tells the
-        listeners if `root_context` is given."""
-        for c in self.candidates:
-            self._plant.SetConstraintActiveStatus(plant_context, c.constraint_id, c is candidate)
+        listeners if `root_context` is given. where_closed: the candidate's
+        body is held where it is now in E, and the listeners hear of that pose."""
+        if candidate is not None and self._where_closed:
+            joint, cid = self._grips[candidate.body.index()]
+            X_BE = self._plant.CalcRelativeTransform(plant_context, candidate.body.body_frame(),
+                                                     self._frame_E)
+            joint.SetPose(plant_context, X_BE)
+            joint.Lock(plant_context)      # G rides on B; locking also zeroes its velocity
+            candidate = GraspCandidate(cid, candidate.body, X_BE.inverse())
+        chosen = None if candidate is None else candidate.constraint_id
+        for cid in self._constraint_ids():
+            self._plant.SetConstraintActiveStatus(plant_context, cid, cid == chosen)
         self._held = (plant_context, candidate is not None)
         if root_context is not None:
             for on_grasp in self._listeners:
                 on_grasp(root_context, candidate)
 
-    def nearest(self, plant_context):
-        best, best_cost = None, np.inf
+    def nearest(self, plant_context, offset=None):
+        """The candidate within reach with the least cost (None if none);
+        `offset` (a list) gets its (mm, deg) from where the body is."""
+        best, best_cost, best_offset = None, np.inf, None
         X_EB_of = {}    # a screw's 360 candidates share one body
         for c in self.candidates:
             X_EB = X_EB_of.get(c.body.index())
@@ -128,7 +180,9 @@ class GraspManager:
             angle = abs(X_err.rotation().ToAngleAxis().angle())
             cost = dist / self.max_distance_m + angle / self.max_angle_rad
             if dist <= self.max_distance_m and angle <= self.max_angle_rad and cost < best_cost:
-                best, best_cost = c, cost
+                best, best_cost, best_offset = c, cost, (1e3 * dist, float(np.rad2deg(angle)))
+        if offset is not None and best is not None:
+            offset.append(best_offset)
         return best
 
     def sync(self, root_context):
@@ -142,10 +196,12 @@ class GraspManager:
         known, have = self._held
         if known is not plant_context:
             status = self._plant.GetConstraintActiveStatus
-            have = any(status(plant_context, c.constraint_id) for c in self.candidates)
+            have = any(status(plant_context, cid) for cid in self._constraint_ids())
             self._held = (plant_context, have)
+            for joint, _ in self._grips.values():   # a new context: every joint unlocked
+                joint.Lock(plant_context)
         if want and not have:
-            candidate = self.nearest(plant_context)
+            candidate = self.nearest(plant_context, self.close_offsets)
             if candidate is not None:
                 self.set_grasp(plant_context, candidate, root_context)
         elif not want and have:

@@ -45,6 +45,9 @@ class TrialResult:
     # WrenchLimits the controller ran under (force_limit_N, ...), for plots.
     primitive_kinds: List[str] = field(default_factory=list)
     wrench_limits: Dict[str, float] = field(default_factory=dict)
+    # Simulated: per close of the hand that took hold in the trial, its
+    # (mm, deg) from the grasp pose it matched (station/grasp.py).
+    close_offsets: List[tuple] = field(default_factory=list)
 
     def summary(self):
         kinds = self.primitive_kinds or [""] * len(self.theta_reached)
@@ -153,7 +156,9 @@ def judge_simulated(td, skill, context, wall, released_clear=None):
                     and released_clear is not False)
         success = (state_ok and reason == EndReason.COMPLETED
                    and sim.task.within_wrench_limits(log["wrench_E"]))
-    return trial_result(e, skill, log, reason, success, context.get_time(), wall, state_ok)
+    result = trial_result(e, skill, log, reason, success, context.get_time(), wall, state_ok)
+    result.close_offsets = list(sim.grasp.close_offsets)
+    return result
 
 
 def judge_hardware(td, skill, context, wall):
