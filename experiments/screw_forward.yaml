@@ -14,3 +14,4 @@ simulation:
 # task's grasp poses (decisions S9; S8 before it).
 station:
   grasp_where_closed: true
+  grasp_reach_m: 0.006

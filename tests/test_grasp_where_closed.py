@@ -5,7 +5,8 @@ import pytest
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from screwlfd_drake.station.config import StationConfig
+from screwlfd_drake.errors import UserError
+from screwlfd_drake.station.config import StationConfig, check_station_config
 from screwlfd_drake.station.sim_station import build_sim_station, make_simulator
 from screwlfd_drake.tasks.screw import ScrewTask
 
@@ -56,3 +57,21 @@ def test_the_snap_it_replaces():
     peak, X_open, X_now, _ = _close_off_the_grasp_pose(where_closed=False)
     assert peak > 50.0
     assert np.linalg.norm(X_now.translation() - X_open.translation()) > 1e-3
+
+
+@pytest.mark.parametrize("reach_m, holds", [(0.002, False), (0.003, True)])
+def test_a_close_takes_hold_only_within_reach_of_a_grasp_pose(reach_m, holds):
+    task = ScrewTask(threads_remaining=2.0)
+    station = build_sim_station(task, config=StationConfig(
+        grasp_where_closed=True, grasp_reach_m=reach_m))
+    context = station.diagram.CreateDefaultContext()
+    station.set_initial_state(context)
+    plant, pc = station.plant, station.plant.GetMyMutableContextFromRoot(context)
+    station.grasp.set_grasp(pc, None)
+    task.fixture.set_threads_remaining(plant, pc, 0.0)   # two turns in: 2.5 mm down the axis
+    assert (station.grasp.nearest(pc) is not None) == holds
+
+
+def test_a_bad_reach_is_named():
+    with pytest.raises(UserError, match="station.grasp_reach_m: must be in"):
+        check_station_config(StationConfig(grasp_reach_m=0.0))

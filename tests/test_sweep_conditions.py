@@ -56,6 +56,7 @@ def _plan_as_run(monkeypatch, sweep, probe=True, reanchor=True, models=True, gri
             e.controller.regrasp.reanchor_along_axis = False
         if not grip and e.station.grasp_where_closed:
             e.station.grasp_where_closed, e.station.grasp_step_deg = False, 1.0
+            e.station.grasp_reach_m = 0.01
         if not gripper:
             e.controller.supervisor.dmp_replay_gripper = False
         return e

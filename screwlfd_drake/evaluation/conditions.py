@@ -148,6 +148,7 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("station", "grasp_step_deg"): 0.0,
                  # Rows before it snapped the hand onto a grasp pose (S9).
                  ("station", "grasp_where_closed"): False,
+                 ("station", "grasp_reach_m"): 0.01,
                  ("controller", "spiral", "set_down_probe_duration_s"):
                      SpiralSearchConfig().set_down_probe_duration_s,
                  ("controller", "spiral", "set_down_confined_fraction"):

@@ -115,6 +115,11 @@ class StationConfig:
     # the screw's axis from its grasp pose snapped at 231 N (decisions S9).
     # The screws' experiments set it; the teacher records without.
     grasp_where_closed: bool = False
+    # A close takes hold only this near a grasp pose (and within 20 deg).
+    # The screws' experiments set 6 mm: the fingertips sit 2 mm above the
+    # 10 mm head's underside, so a hand 6 mm up it has 2 mm of pad on the
+    # head (S9); lower, the fingertips meet the block, which is modelled.
+    grasp_reach_m: float = 0.01
     ft_sensor: FtSensorConfig = field(default_factory=FtSensorConfig)
     # The real station's settings (make_station(..., hardware=True)).
     hardware: HardwareStationConfig = field(default_factory=HardwareStationConfig)
@@ -164,6 +169,8 @@ def check_station_config(c: StationConfig, label="station") -> StationConfig:
     if len(c.joint_stiffness) != 7 or len(c.joint_damping) != 7:
         bad("joint_stiffness" if len(c.joint_stiffness) != 7 else "joint_damping",
             "expected 7 numbers, one per arm joint")
+    if not 0 < c.grasp_reach_m <= 0.05:
+        bad("grasp_reach_m", f"must be in (0, 0.05] m, got {c.grasp_reach_m:g}")
     if c.grasp_step_deg != 0 and not 0.1 <= c.grasp_step_deg <= 90:
         bad("grasp_step_deg", f"must be 0 (the task's grasp poses) or in [0.1, 90] deg, "
             f"got {c.grasp_step_deg:g}")

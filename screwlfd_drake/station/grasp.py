@@ -84,7 +84,9 @@ class GraspManager:
 
     grip_mass_kg = 1e-4
 
-    def __init__(self, plant, frame_E, where_closed=False):
+    def __init__(self, plant, frame_E, where_closed=False, reach_m=None):
+        if reach_m is not None:
+            self.max_distance_m = reach_m
         self._plant = plant
         self._frame_E = frame_E
         self._where_closed = where_closed

@@ -95,7 +95,7 @@ def build_sim_station(task, X_WO=None, config=None, reverse=False, meshcat=None,
                                config.hunt_crossley_dissipation, config.friction,
                                config.relaxation_time)
     task.add_to_plant(plant, X_WO, props)
-    grasp = GraspManager(plant, panda.frame_E, config.grasp_where_closed)
+    grasp = GraspManager(plant, panda.frame_E, config.grasp_where_closed, config.grasp_reach_m)
     held = task.held_bodies(plant)
     for X_EH in ring_grasp_poses(task.grasp_poses(), config.grasp_step_deg):
         grasp.add_candidate(held[0], X_EH)
