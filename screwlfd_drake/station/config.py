@@ -106,8 +106,9 @@ class StationConfig:
     # (the screw's, every 15 deg) get one weld per grasp_step_deg instead
     # (station/grasp.ring_grasp_poses); 0: the task's own. A close snaps the
     # hand onto the nearest weld, and near the screw's stop a 3.8 deg snap
-    # tripped the twist limit (decisions S8). The screws' experiments set 1;
-    # the teacher's recordings were made with the task's own.
+    # tripped the twist limit (decisions S8). The screws' experiments set 1
+    # until grasp_where_closed replaced it (S9); the teacher records with the
+    # task's own.
     grasp_step_deg: float = 0.0
     # The hand holds the object where it closes (a grip body locked at the
     # hand's pose, station/grasp.py), not snapped onto the nearest grasp pose;

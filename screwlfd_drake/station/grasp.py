@@ -14,8 +14,8 @@ e.g. the F/T sensor, which compensates the held object's weight at its grasp
 pose while it is held.
 
 `ring_grasp_poses` fills a task's ring of grasp poses in to a finer step
-(StationConfig.grasp_step_deg: the screws' trials hold the head at any whole
-degree, 360 welds).
+(StationConfig.grasp_step_deg: a screw held at any whole degree, 360
+welds; the screws' experiments now use `where_closed` instead).
 
 `where_closed` (StationConfig.grasp_where_closed, decisions S9): the hand
 holds the object where it closes, as fingers on a knurled head do, not
@@ -26,7 +26,7 @@ X_BG = X_BE (now), locks it, then activates the weld: no error to pull in.
 The grasp poses then only say where a close takes hold.
 
 `sync` runs every step, so it does not poll every constraint (a screw has
-24 or 360): `set_grasp` is the only writer of the constraints' status, and it
+24, 360, or one grip weld): `set_grasp` is the only writer of the constraints' status, and it
 records whether it left one active, with the plant context it wrote. A
 context it has not written (a new one: every weld is active by default) is
 polled once.
