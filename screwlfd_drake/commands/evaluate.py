@@ -2,13 +2,15 @@
 
     screwlfd evaluate SWEEP.yaml -o DIR [--backend local|ray [--address ADDR]] [--retry-errors]
     screwlfd evaluate --report-only DIR
+    screwlfd evaluate SWEEP.yaml -o DIR --plan
 
 The sweep kinds and their files: evaluation/sweeps.py. The report files are
 written after the sweep has run, each one atomically: a failed run leaves an
 existing report as it was. A trial sweep also appends every finished trial
 to DIR/trials.jsonl as it finishes; running the same command again runs
 only the trials not there yet (--retry-errors: the crashed ones too), and
---report-only rebuilds the report from those rows at any point.
+--report-only rebuilds the report from those rows at any point, and --plan
+says what the command would run (nothing is run or written).
 """
 
 import sys
@@ -31,6 +33,8 @@ def add_arguments(p):
                         "ray://HEAD:10001); default a local Ray")
     p.add_argument("--retry-errors", action="store_true",
                    help="run again the trials of DIR/trials.jsonl that crashed")
+    p.add_argument("--plan", action="store_true",
+                   help="print what a trial sweep would run into DIR, and run nothing")
 
 
 def _output_dir(path):
@@ -69,6 +73,13 @@ def run(args):
         raise UserError("--address is for --backend ray")
     kind, sweep = load_sweep(args.sweep)
     out = _output_dir(args.output)  # checked before the sweep runs
+    if args.plan:
+        if kind != "trials":
+            raise UserError("--plan is for trial sweeps (kind: trials)")
+        from screwlfd_drake.evaluation.trial_rows import FILE_NAME, read_rows
+        from screwlfd_drake.evaluation.trials import plan_text
+        print(plan_text(sweep, read_rows(out / FILE_NAME), args.retry_errors))
+        return 0
     options = {"retry_errors": args.retry_errors}
     if kind == "trials":
         from screwlfd_drake.evaluation.backends import make_backend

@@ -133,7 +133,9 @@ def trial_report_only(out_dir):
     first = sweep_file.read_text().splitlines()[0]
     command = first[2:] if first.startswith("# screwlfd ") else f"screwlfd evaluate {sweep_file} -o {out}"
     rows = trial_sweep.rows_of(sweep, out / trial_rows.FILE_NAME)
-    return trial_report.report_files(rows, sweep, command, len(trial_sweep.cells(sweep)))
+    planned = {j.key for j in trial_sweep.plan(sweep, [])[0]}
+    stale = sum(r["key"] not in planned for r in rows)
+    return trial_report.report_files(rows, sweep, command, len(trial_sweep.cells(sweep)), stale)
 
 
 # kind -> (schema, check(sweep, label), run(sweep, out_dir, command, options) -> files)

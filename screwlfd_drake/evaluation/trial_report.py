@@ -70,9 +70,10 @@ def table(rows, sweep, demonstration, with_paper=True):
     return "\n".join(lines)
 
 
-def report_files(rows, sweep, command, total=None):
+def report_files(rows, sweep, command, total=None, stale=0):
     """{file name: (content, binary)} of the sweep's report; `total`: the
-    sweep's number of trials, when the rows may be fewer."""
+    sweep's number of trials, when the rows may be fewer; `stale`: how many
+    of the rows are not at the keys today's code plans."""
     seeds = ", ".join(str(s) for s in sweep.teacher_seeds)
     per_cell = sweep.trials_per_cell * len(sweep.teacher_seeds)
     md = ["# Success rates", "",
@@ -83,6 +84,10 @@ def report_files(rows, sweep, command, total=None):
     if total is not None and len(rows) < total:
         md += [f"**Partial: {len(rows)} of {total} trials done**; cells count the trials done.",
                ""]
+    if stale:
+        md += [f"**{stale} of these {len(rows)} trials are not at today's keys** (today's "
+               "code asks for another configuration, demonstration or model files); "
+               f"`{command}` runs them again.", ""]
     with_paper = not sweep.conditions
     if with_paper:
         md += ["In brackets: the paper's successes out of 5 in the same cell (its Tables I "

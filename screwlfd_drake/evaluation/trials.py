@@ -246,6 +246,32 @@ def plan(sweep: TrialSweep, rows, retry_errors=False):
     return jobs, [j for j in jobs if j.key not in done]
 
 
+def plan_text(sweep: TrialSweep, rows, retry_errors=False):
+    """What running the sweep over `rows` would do, without running it: how
+    many trials are done at today's keys, which remain per method, task and
+    direction, and the robot time their cells' older rows simulated."""
+    jobs, todo = plan(sweep, rows, retry_errors)
+    planned = {j.key for j in jobs}
+    latest = trial_rows.latest_by_cell(rows)
+    lines = [f"{len(jobs)} trials planned, {len(jobs) - len(todo)} already done at today's keys, "
+             f"{len(todo)} to run"]
+    groups = {}
+    for j in todo:
+        groups.setdefault(j.cell[:3], []).append(j)
+    for (method, task, direction), group in groups.items():
+        old = [latest[j.cell] for j in group if j.cell in latest]
+        robot = sum(float(r.get("duration_s") or 0.0) for r in old)
+        lines.append(f"  {method} {task} {direction}: {len(group)}"
+                     + (f" ({len(old)} replace older rows, which simulated {robot / 60:.1f} min)"
+                        if old else ""))
+    stale = sum(r["key"] not in planned for r in rows)
+    if stale:
+        lines.append(f"{stale} row(s) of trials.jsonl are at keys this sweep no longer plans "
+                     "(older code, models or configuration); the report shows a cell's latest "
+                     "row until its trial runs again")
+    return "\n".join(lines)
+
+
 def _recordings(todo, backend, writer, say):
     """Attach each job's teacher recording; jobs whose recording failed become
     error rows. Returns the jobs left to run."""
