@@ -6,8 +6,9 @@
 # 4 tasks x 2 directions x 2 demonstrations x 25 = 400 trials and 20 teacher
 # recordings (cached on first use). About 7 h of one core, from the rows'
 # wall times (2 workers): the peg's, battery's and lock's 300 took 2.9 h of
-# a core at 40a0c95 (88 min on the 2), the screws' 100 3.9 h at 3f3f873
-# (2.0 h on the 2; median 77 s a trial forward, 184 s in reverse).
+# a core at 40a0c95 (88 min on the 2), the screws' 100 2.8 h at 9b266d2 on
+# a faster machine (calibration 0.145 s; 86 min on the 2; median 51 s a
+# trial forward, 129 s in reverse).
 # Resumable: rerun the command.
 # A cluster: --backend ray.
 #   screwlfd evaluate experiments/generalization.yaml -o report/generalization
