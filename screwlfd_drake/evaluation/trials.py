@@ -267,8 +267,8 @@ def plan_text(sweep: TrialSweep, rows, retry_errors=False):
     stale = sum(r["key"] not in planned for r in rows)
     if stale:
         lines.append(f"{stale} row(s) of trials.jsonl are at keys this sweep no longer plans "
-                     "(older code, models or configuration); the report shows a cell's latest "
-                     "row until its trial runs again")
+                     "(today's code asks for another configuration, demonstration or model "
+                     "files); the report shows a cell's latest row until its trial runs again")
     return "\n".join(lines)
 
 
