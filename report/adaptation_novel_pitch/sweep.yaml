@@ -24,7 +24,9 @@ conditions:
 - name: adaptation_off
   station: {}
   fixture_error_scale: 1.0
-  controller: {}
+  controller:
+    adaptation:
+      enabled: false
   learning: {}
 - name: adaptation_on
   station: {}
