@@ -6,4 +6,4 @@ here, never in timed tests. Every section's rows start with the CPU
 calibration (calibration.py); timing.py times our LeafSystems per class.
 """
 
-SECTIONS = ["learning", "simulation", "tasks", "controller", "trials", "contact"]
+SECTIONS = ["learning", "simulation", "tasks", "controller", "trials", "native", "contact"]
