@@ -36,8 +36,9 @@ def station_rtf(task_name, duration):
     return duration / (time.perf_counter() - start)
 
 
-def diff_ik_rtf(duration):
-    """The Cartesian-to-joint stage alone (DiffIK QP at 1 kHz), tracking a fixed pose."""
+def diff_ik_rtf(duration, kind="drake"):
+    """The Cartesian-to-joint stage alone (DiffIK at 1 kHz; `kind` as
+    controller.diff_ik), tracking a fixed pose."""
     from pydrake.common.value import AbstractValue
     from pydrake.math import RigidTransform
     from pydrake.systems.analysis import Simulator
@@ -49,7 +50,7 @@ def diff_ik_rtf(duration):
     plant.SetPositions(context, Q_HOME)
     X = plant.CalcRelativeTransform(context, plant.world_frame(), frame_E)
     builder = DiagramBuilder()
-    stage, ik = make_pose_to_joint_stage(Q_HOME)
+    stage, ik = make_pose_to_joint_stage(Q_HOME, kind=kind)
     builder.AddSystem(stage)
     target = RigidTransform(X.rotation(), X.translation() + [0.01, 0.0, 0.0])
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(target)))

@@ -174,10 +174,12 @@ def run(quick=False):
     station_s = STATION_ALONE_S
     arm = bare_arm(station_s)
     from screwlfd_drake.bench.simulation import diff_ik_rtf
-    ik = diff_ik_rtf(station_s)
+    ik, closed = diff_ik_rtf(station_s), diff_ik_rtf(station_s, "closed_form")
     rows = [("bare arm (Panda + hand, no task objects, no Python systems)", _rtf_text(arm)),
             ("DiffIK stage alone (C++, part of every trial)",
-             f"{ik:.1f}x real time on the wall ({1e3 / ik:.0f} us per step)")]
+             f"{ik:.1f}x real time on the wall ({1e3 / ik:.0f} us per step)"),
+            ("DiffIK stage alone, controller.diff_ik: closed_form (Python)",
+             f"{closed:.1f}x real time on the wall ({1e3 / closed:.0f} us per step)")]
     for task in (["peg"] if quick else TASKS):
         for direction in ("forward", "reverse"):
             e = _experiment(task, direction, quick)
@@ -195,4 +197,19 @@ def run(quick=False):
                       f"{trial.cpu_rtf / station.cpu_rtf:.2f} on CPU, {trial.rtf / station.rtf:.2f} "
                       "on the wall (target >= 0.7)")]
             rows += _python_rows(label, trial)
+            rows += _closed_form_rows(label, e, skill, result, trial)
     return rows
+
+
+def _closed_form_rows(label, e, skill, result, trial):
+    """The same trial again with controller.diff_ik: closed_form, side by side."""
+    import copy
+    e = copy.deepcopy(e)
+    e.controller.diff_ik = "closed_form"
+    other, run = run_timed_trial(e, skill)
+    same = (other.success == result.success and other.reason == result.reason)
+    return [(f"{label}: trial with controller.diff_ik: closed_form",
+             f"{_rtf_text(run)}; CPU per step x{run.cpu_s / run.sim_s / (trial.cpu_s / trial.sim_s):.2f} "
+             f"of drake's; {'same' if same else 'DIFFERENT'} outcome ({other.reason}, "
+             f"success={other.success}), duration {other.duration_s:.3f} vs {result.duration_s:.3f} s, "
+             f"peak force {other.peak_force_N:.2f} vs {result.peak_force_N:.2f} N")]

@@ -282,6 +282,10 @@ class ControllerConfig:
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
     adaptation: AdaptationConfig = field(default_factory=AdaptationConfig)
     evidence: EvidenceConfig = field(default_factory=EvidenceConfig)
+    # The pose-to-joint stage: "drake" (DifferentialInverseKinematicsIntegrator,
+    # a QP every step) or "closed_form" (station/closed_form_diff_ik.py: the
+    # same QP's optimum in closed form where no limit binds; decisions E26).
+    diff_ik: str = "drake"
 
 
 def controller_config_for_task(task):

@@ -103,6 +103,7 @@ def apply(e, condition, seed):
 # value every older row ran with: left out of the key at that value, so a
 # sweep resumes on its old rows.
 _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
+                 ("controller", "diff_ik"): "drake",
                  ("station", "ft_sensor", "tare_window_s"): 0.2,
                  ("controller", "adaptation"): dataclasses.asdict(AdaptationConfig()),
                  ("learning", "injection"): dataclasses.asdict(InjectionConfig()),

@@ -1,8 +1,10 @@
 """The Cartesian-to-joint stage on the controller side: X_WE_command -> panda.position.
 
-Drake's DifferentialInverseKinematicsIntegrator on the arm-only control
-plant, integrating open loop from its own state (not the measured joints),
-so the joint command a compliant controller sends stays where it put it.
+Drake's DifferentialInverseKinematicsIntegrator (kind "drake") or its closed
+form where no limit binds (kind "closed_form", closed_form_diff_ik.py), on
+the arm-only control plant, integrating open loop from its own state (not
+the measured joints), so the joint command a compliant controller sends
+stays where it put it.
 """
 
 import numpy as np
@@ -10,10 +12,13 @@ from pydrake.multibody.inverse_kinematics import (
     DifferentialInverseKinematicsIntegrator, DifferentialInverseKinematicsParameters)
 from pydrake.systems.framework import DiagramBuilder
 
+from screwlfd_drake.station.closed_form_diff_ik import ClosedFormDiffIk
 from screwlfd_drake.station.panda import make_control_plant
 
+DIFF_IK_KINDS = ("drake", "closed_form")
 
-def make_pose_to_joint_stage(q0, time_step=1e-3, X_WBase=None):
+
+def make_pose_to_joint_stage(q0, time_step=1e-3, X_WBase=None, kind="drake"):
     """Diagram: in `X_WE_command` (abstract RigidTransform), out `panda.position` (7).
 
     Returns (diagram, integrator). Before simulating, start the integrator
@@ -30,8 +35,13 @@ def make_pose_to_joint_stage(q0, time_step=1e-3, X_WBase=None):
     # A weak pull towards q0 keeps the redundant elbow from drifting.
     params.set_joint_centering_gain(0.1 * np.eye(7))
     builder = DiagramBuilder()
-    ik = builder.AddSystem(DifferentialInverseKinematicsIntegrator(
-        plant, plant.world_frame(), frame_E, time_step, params))
+    if kind == "closed_form":
+        ik = builder.AddSystem(ClosedFormDiffIk(plant, frame_E, time_step, params))
+    elif kind == "drake":
+        ik = builder.AddSystem(DifferentialInverseKinematicsIntegrator(
+            plant, plant.world_frame(), frame_E, time_step, params))
+    else:
+        raise ValueError(f"diff_ik kind must be one of {DIFF_IK_KINDS}, got {kind!r}")
     ik.set_name("diff_ik")
     builder.ExportInput(ik.GetInputPort("X_AE_desired"), "X_WE_command")
     builder.ExportOutput(ik.get_output_port(), "panda.position")

@@ -86,7 +86,8 @@ def build_diagram(e: Experiment, skill, hardware=False, meshcat=None, lcm=None, 
                                                   e.fixture_error_scale),
                                reverse=e.direction == "reverse", meshcat=meshcat)
     controller = builder.AddSystem(build_method_controller(skill, e))
-    stage, ik = make_pose_to_joint_stage(station.q0, e.simulation.time_step_s)
+    stage, ik = make_pose_to_joint_stage(station.q0, e.simulation.time_step_s,
+                                         kind=e.controller.diff_ik)
     builder.AddSystem(stage)
     s = station.diagram
     builder.Connect(s.GetOutputPort("X_WE_measured"), controller.GetInputPort("X_WE_measured"))

@@ -33,6 +33,7 @@ from screwlfd_drake.config_io import check_tree, load_typed, read_yaml_tree
 from screwlfd_drake.controller.config import ControllerConfig, controller_config_for_task
 from screwlfd_drake.errors import UserError
 from screwlfd_drake.learning.config import LearningConfig
+from screwlfd_drake.station.cartesian_stage import DIFF_IK_KINDS
 from screwlfd_drake.station.config import StationConfig, check_station_config
 from screwlfd_drake.tasks import ALL_TASK_NAMES
 
@@ -139,6 +140,9 @@ def validate(e: Experiment, label="experiment"):
     if not e.simulation.log_period_s >= e.simulation.time_step_s:
         bad("simulation.log_period_s", "must be at least the time step")
     check_station_config(e.station, label)
+    if e.controller.diff_ik not in DIFF_IK_KINDS:
+        bad("controller.diff_ik", f"must be one of {', '.join(DIFF_IK_KINDS)}, "
+            f"got {e.controller.diff_ik!r}")
     adaptation = e.controller.adaptation
     for name in ("rate_hz", "window_s", "min_rotation_rad", "min_translation_m",
                  "max_rms_rotation_rad", "max_rms_translation_m"):
