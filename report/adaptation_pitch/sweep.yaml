@@ -24,7 +24,9 @@ conditions:
 - name: pitch+3%_off
   station: {}
   fixture_error_scale: 1.0
-  controller: {}
+  controller:
+    adaptation:
+      enabled: false
   learning:
     injection:
       pitch_error_fraction: 0.03
@@ -40,7 +42,9 @@ conditions:
 - name: pitch+6%_off
   station: {}
   fixture_error_scale: 1.0
-  controller: {}
+  controller:
+    adaptation:
+      enabled: false
   learning:
     injection:
       pitch_error_fraction: 0.06
@@ -56,7 +60,9 @@ conditions:
 - name: pitch+10%_off
   station: {}
   fixture_error_scale: 1.0
-  controller: {}
+  controller:
+    adaptation:
+      enabled: false
   learning:
     injection:
       pitch_error_fraction: 0.1
