@@ -47,3 +47,13 @@ def test_without_perf_the_section_says_why(monkeypatch):
     monkeypatch.setattr(native.shutil, "which", lambda name: None)
     [(label, value)] = native.run(quick=True)
     assert value.startswith("skipped: `perf` is not installed")
+
+
+def test_a_perf_that_refuses_is_reported_not_raised(monkeypatch):
+    monkeypatch.setattr(native, "unavailable", lambda: None)
+
+    def refuse(*args, **kwargs):
+        raise RuntimeError("perf record failed: Permission denied")
+    monkeypatch.setattr(native, "profile", refuse)
+    rows = dict(native.run(quick=True))
+    assert rows["peg forward"] == "skipped: perf record failed: Permission denied"

@@ -139,7 +139,7 @@ def profile(task, direction, seconds):
              "-o", str(data), "--", sys.executable, "-m", "screwlfd_drake.bench.native",
              task, direction, str(seconds)], capture_output=True, text=True)
         if child.returncode != 0:
-            raise RuntimeError(f"perf record failed: {child.stderr.strip()[-300:]}")
+            raise RuntimeError(f"perf record failed: {child.stderr.strip()[-300:] or child.returncode}")
         sim_s = json.loads(child.stdout.strip().splitlines()[-1])["sim_s"]
         # Without --no-inline, perf resolves inlined frames through addr2line:
         # 100x slower, and the owners come out the same.
@@ -175,7 +175,12 @@ def run(quick=False):
              "bindings walking from the sampled frame to the root")]
     for task in (["peg"] if quick else TASKS):
         for direction in ("forward", "reverse"):
-            rows += rows_of(f"{task} {direction}", *profile(task, direction, seconds))
+            try:
+                rows += rows_of(f"{task} {direction}", *profile(task, direction, seconds))
+            except (RuntimeError, subprocess.CalledProcessError, ValueError, IndexError) as e:
+                # perf can be present and still refuse (a container's seccomp,
+                # a kernel without the event): say so, as for a missing perf.
+                return rows + [(f"{task} {direction}", f"skipped: {e}")]
     return rows
 
 
