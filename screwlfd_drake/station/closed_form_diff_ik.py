@@ -65,6 +65,7 @@ class ClosedFormDiffIk(LeafSystem):
         self._q = self.DeclareDiscreteState(n)
         self.DeclareStateOutputPort("joint_positions", self._q)
         self.DeclarePeriodicDiscreteUpdateEvent(time_step, 0.0, self._update)
+        # Diagnostics for the tests and the bench, per system (not per context).
         self.closed_form_steps = 0
         self.qp_steps = 0
 
@@ -108,7 +109,9 @@ class ClosedFormDiffIk(LeafSystem):
     def _closed_form(self, q, V, J):
         """The QP's optimum when no limit binds and J has full row rank, else None."""
         v_c = self._v_c_gain @ (self._q_nominal - q)
-        # Cholesky of J J^T: fails (info != 0) exactly when J loses row rank.
+        # Cholesky of J J^T: fails (info != 0) where J J^T is not numerically
+        # positive definite (J lost row rank); near it, v is large and the
+        # limit checks below hand the step to the QP.
         _, x, info = dposv(J @ J.T, V - J @ v_c)
         if info != 0:
             return None
