@@ -51,7 +51,7 @@ def test_it_follows_drakes_integrator_with_and_without_binding_limits():
     np.testing.assert_allclose(q_ours, q_drake, rtol=0, atol=1e-12)
 
 
-def test_a_target_past_a_joint_limit_is_the_qps():
+def test_an_out_of_reach_target_is_the_qps_every_step():
     X0 = _home_pose()
     far = RigidTransform(X0.rotation(), X0.translation() + [0.0, 0.0, 1.5])
     drake, ours = _pair()

@@ -8,7 +8,8 @@ sampling profiler: each trial (experiments/TASK_DIRECTION.yaml, demonstration
 process under `perf record --call-graph dwarf`, and every sample whose stack
 passes through `Simulator::AdvanceTo` is given to the first owner found
 walking from the sampled frame towards the root (allocator, libstdc++ and
-unnamed frames are skipped, so they count for whoever called them):
+unnamed libdrake frames are skipped, so they count for whoever called them;
+a pydrake module's frame is bindings whatever its name):
 
     plant             MultibodyPlant, SAP, SceneGraph (geometry, contact)
     DiffIK            DifferentialInverseKinematics: its per-step
