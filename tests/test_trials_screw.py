@@ -18,6 +18,7 @@ from screwlfd_drake.trial.skill_source import learn_experiment_skill
 from screwlfd_drake.trial.run import run_trial
 from pydrake.systems.analysis import Simulator
 from screwlfd_drake.systems.modes import SkillMode
+from tests import trial_helpers
 from tests.trial_helpers import experiment
 
 
@@ -118,6 +119,8 @@ def turned(result):
 
 
 def check_screw(result, unfinished):
+    print(f"diff_ik {trial_helpers.DIFF_IK or 'as in the YAML'}: {result.summary()}; "
+          f"turned {turned(result):.3f} rad")
     assert result.success, f"{result.reason} after {result.duration_s:.2f} s"
     if unfinished < 1.0:
         assert turned(result) > result.theta_demonstrated[0]
