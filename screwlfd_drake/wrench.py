@@ -72,3 +72,26 @@ def force_norm(wrench_E):
 def lateral_torque_norm(wrench_E):
     """Norm of the torque perpendicular to the tool z axis, sqrt(tx^2 + ty^2)."""
     return math.sqrt(wrench_E[0] ** 2 + wrench_E[1] ** 2)
+
+
+def noise_load(sigma, s_E, q_E, weights):
+    """The mean of `contact_load` on wrench noise alone: zero-mean Gaussian,
+    independent per channel, std `sigma` [tx, ty, tz, fx, fy, fz].
+
+    The axial terms are linear in the wrench, so |.| has mean sd sqrt(2/pi);
+    the perpendicular ones are norms in the plane normal to s, taken as
+    isotropic there: mean sqrt(pi/4) x their RMS. The release test's noise
+    floor (decisions E27); called once per probe, so numpy.
+    """
+    import numpy as np
+    sigma = np.asarray(sigma, float)
+    s = np.asarray(s_E, float)
+    q = np.asarray(q_E, float)
+    cov_F = np.diag(sigma[3:] ** 2)
+    Q = np.array([[0.0, -q[2], q[1]], [q[2], 0.0, -q[0]], [-q[1], q[0], 0.0]])
+    cov_m = np.diag(sigma[:3] ** 2) + Q @ cov_F @ Q.T   # the moment about q: tau - q x F
+    var = [s @ cov_F @ s, s @ cov_m @ s,
+           np.trace(cov_F) - s @ cov_F @ s, np.trace(cov_m) - s @ cov_m @ s]
+    sd = [math.sqrt(max(float(v), 0.0)) for v in var]
+    return (math.sqrt(2.0 / math.pi) * (weights.kF_par * sd[0] + weights.kT_par * sd[1])
+            + math.sqrt(math.pi / 4.0) * (weights.kF_perp * sd[2] + weights.kT_perp * sd[3]))

@@ -226,3 +226,26 @@ def test_the_adaptation_is_on_for_the_screws_and_enters_only_ours_keys():
         on["controller"]
     for method in ("dmp", "dmp_admittance", "dmp_twist_admittance"):
         assert key_dict({"method": method, "task": "screw", **copy.deepcopy(on)})["controller"] == {}
+
+
+def test_the_noise_floor_keys_again_only_the_noisy_reverse_rows_of_the_primitives(monkeypatch):
+    # E27's release threshold over the tare's noise: the robustness sweep's
+    # rows under F/T noise (ft_noise_bias, both) in reverse run again; the
+    # noiseless ones, where the floor is below 1e-5 (tests/test_tare.py),
+    # and every forward row keep their keys.
+    _, sweep = load_sweep(ROOT / "experiments/robustness.yaml")
+    original = trial_sweep._task_experiment
+
+    def without_floor(task, direction):
+        e = copy.deepcopy(original(task, direction))
+        e.controller.probing.noise_floor = False
+        return e
+    today, _ = plan(sweep, [])
+    monkeypatch.setattr(trial_sweep, "_task_experiment", without_floor)
+    before, _ = plan(sweep, [])
+    assert [j.cell for j in today] == [j.cell for j in before]
+    changed = [j.key != old.key for j, old in zip(today, before)]
+    assert sum(changed) == 40
+    for job, again in zip(today, changed):
+        direction, condition = job.cell[2], base_row(job)["condition"]
+        assert again == (direction == "reverse" and condition in ("ft_noise_bias", "both"))

@@ -93,3 +93,47 @@ def test_a_silent_robot_is_one_line_not_a_traceback(window):
     e.station.hardware.tare_window_s = window
     with pytest.raises(UserError, match="no message from the robot within 0.1 s"):
         run_hardware_trial(e, lcm=DrakeLcm("memq://"), q0=Q_HOME, realtime_rate=0.0)
+
+
+def test_the_lag1_autocorrelation_tells_white_noise_from_low_passed():
+    from screwlfd_drake.station.tare import _lag1
+    rng = np.random.default_rng(5)
+    white = rng.normal(0.0, 0.3, (4000, 6))
+    low = np.empty_like(white)
+    y = np.zeros(6)
+    for k, x in enumerate(white):
+        y = 0.7 * y + 0.3 * x
+        low[k] = y
+    assert np.all(_lag1(white) < 0.06)
+    np.testing.assert_allclose(_lag1(low), 0.7, atol=0.05)
+    assert np.all(_lag1(np.ones((50, 6))) == 0.0)
+
+
+@pytest.mark.parametrize("task", ["battery", "screw"])
+def test_a_noiseless_simulated_tare_gives_the_release_test_no_floor(task):
+    # Why a row without F/T noise keeps its key (evaluation/conditions.py
+    # _NOISY_SENSOR_ONLY, decisions E27): a still arm's tare spread gives a
+    # floor below 1e-5 of the 0.1 threshold's units; with the robustness
+    # sweep's noise (0.3 N, 0.01 N m) 0.06-0.1.
+    from screwlfd_drake.controller.config import (ProgressAdmittanceConfig,
+                                                  controller_config_for_task)
+    from screwlfd_drake.station.tare import measure_simulated_tare
+    from screwlfd_drake.systems.progress_admittance import ProgressAdmittance
+    from screwlfd_drake.tasks import make_task
+    from tests.systems.test_progress_admittance import TRANSLATION
+    weights = controller_config_for_task(task).load_translation
+    system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig(),
+                                probe_filter_s=0.05, probe_unsigned=True)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("axis_E").FixValue(context, [0, 0, 1, 0, 0, 0])
+    floors = []
+    for noise in (0.0, 0.3):
+        config = StationConfig()
+        config.ft_sensor.force_noise_std, config.ft_sensor.torque_noise_std = noise, noise / 30
+        t = make_task(task)
+        tare = measure_simulated_tare(t, t.randomize(np.random.default_rng(1)), config)
+        system.set_sensor_noise(context, tare.std, tare.lag1, tare.samples)
+        floors.append(system.GetOutputPort("probe_floor").Eval(context)[0])
+    assert floors[0] < 1e-5
+    assert 0.03 < floors[1] < 0.12
+    print(f"{task}: floor {floors[0]:.2e} noiseless, {floors[1]:.3f} at 0.3 N")

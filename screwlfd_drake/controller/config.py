@@ -148,6 +148,12 @@ class ReleaseProbingConfig:
     # decisions E18): signed, a spring that drives the motion cancels the
     # dither's contact and the lock's key read released 22 deg before shut.
     unsigned_load: bool = True
+    # The threshold sits above what the sensor's noise alone reads: median
+    # |L| < load_threshold + the noise's mean load, from the noise the trial's
+    # tare measured (decisions E27). In magnitude every term's noise adds: a
+    # real sensor's 0.3 N read 0.08 on the battery's free cell, and it never
+    # released.
+    noise_floor: bool = True
 
 
 @dataclass

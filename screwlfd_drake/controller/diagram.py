@@ -250,6 +250,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
     else:
         prober = add("release_prober", ReleaseProber(config.probing, dt))
         wire(progress, "probe_load", prober, "load")
+        if config.probing.noise_floor and progress.HasOutputPort("probe_floor"):
+            wire(progress, "probe_floor", prober, "load_floor")
         wire(generator, "axis_E", prober, "axis_E")
         wire(generator, "X_WE_desired", prober, "X_WE_nominal")
         wire(supervisor, "primitive_epoch", prober, "primitive_epoch")

@@ -160,17 +160,21 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  # one's desired pose (E25).
                  ("controller", "regrasp", "reanchor_along_axis"): False,
                  # Rows before it kept the DMP baselines' hand closed (D5).
-                 ("controller", "supervisor", "dmp_replay_gripper"): False}
+                 ("controller", "supervisor", "dmp_replay_gripper"): False,
+                 # Rows before it read the release threshold alone (E27).
+                 ("controller", "probing", "noise_floor"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
                  ("controller", "supervisor", "unload_timeout_s"),
                  ("controller", "probing", "unsigned_load"),
                  ("controller", "supervisor", "probe_after_demonstrated_length"),
                  ("controller", "supervisor", "intermediate_bound_factor"),
-                 ("controller", "progress", "measured_window_stall"))
+                 ("controller", "progress", "measured_window_stall"),
+                 ("controller", "probing", "noise_floor"))
 # Read only by the primitives' controller: the DMP baselines' keys never hold them.
 _PRIMITIVES_ONLY = (("controller", "supervisor", "probe_after_demonstrated_length"),
                     ("controller", "supervisor", "intermediate_bound_factor"),
-                    ("controller", "progress", "measured_window_stall"))
+                    ("controller", "progress", "measured_window_stall"),
+                    ("controller", "probing", "noise_floor"))
 
 
 # Ours alone: a baseline's controller never runs them (trial/diagram.py).
@@ -185,6 +189,11 @@ _REGRASP_ONLY = (("controller", "regrasp", "reanchor_along_axis"),)
 # Read only by the DMP baselines of a task that regrasps (the only
 # demonstrations whose gripper opens).
 _DMP_REGRASP_ONLY = (("controller", "supervisor", "dmp_replay_gripper"),)
+
+# Read only where the simulated sensor has noise: without it the tare's
+# spread is a still arm's (below 1e-6 N) and the floor it gives below 1e-5
+# of a load (tests/test_tare.py), so those rows run as before (E27).
+_NOISY_SENSOR_ONLY = (("controller", "probing", "noise_floor"),)
 
 # Read only by the forward spiral search of a task that starts in free space.
 _SEARCH_ONLY = (("controller", "spiral", "set_down_probe_radius_m"),
@@ -210,6 +219,8 @@ def key_dict(experiment: dict):
     baseline = out.get("method", "ours") != "ours"
     free_start = not _starts_in_contact(out.get("task"))
     regrasps = bool(out.get("controller", {}).get("regrasp", {}).get("enabled", False))
+    ft = out.get("station", {}).get("ft_sensor", {})
+    noiseless = not (ft.get("force_noise_std", 0.0) or ft.get("torque_noise_std", 0.0))
     for path, value in _ADDED_FIELDS.items():
         parent = out
         for name in path[:-1]:
@@ -219,7 +230,8 @@ def key_dict(experiment: dict):
                 or baseline and path in _OURS_ONLY
                 or (dmp or not regrasps) and path in _REGRASP_ONLY
                 or not (dmp and regrasps) and path in _DMP_REGRASP_ONLY
-                or (not forward or dmp or not free_start) and path in _SEARCH_ONLY):
+                or (not forward or dmp or not free_start) and path in _SEARCH_ONLY
+                or noiseless and path in _NOISY_SENSOR_ONLY):
             parent.pop(path[-1], None)
     # The world's models, where they are not the ones every row before had.
     task = out.get("task")

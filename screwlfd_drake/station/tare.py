@@ -38,6 +38,9 @@ class Tare:
     window_s: float
     samples: int
     q0: np.ndarray          # (7,) where the arm was held
+    # (6,) each channel's lag-1 autocorrelation over the window, clipped to
+    # [0, 0.99]: 0 for white noise; how much a low-pass correlates it.
+    lag1: np.ndarray = None
 
     def __str__(self):
         f, t = self.bias[3:], self.bias[:3]
@@ -120,12 +123,21 @@ def _still_mean(w, window, q0, field_name):
     if len(w) < 10:
         raise UserError(f"cannot tare the F/T sensor: only {len(w)} readings in "
                         f"{window * 1e3:.0f} ms ({field_name})")
-    tare = Tare(w.mean(axis=0), w.std(axis=0), window, len(w), q0)
+    tare = Tare(w.mean(axis=0), w.std(axis=0), window, len(w), q0, _lag1(w))
     if tare.std[3:].max() > MAX_STILL_FORCE_STD_N or tare.std[:3].max() > MAX_STILL_TORQUE_STD_NM:
         raise UserError(f"cannot tare the F/T sensor: the reading was not still (spread "
                         f"{tare.std[3:].max():.2f} N, {tare.std[:3].max():.3f} N m over "
                         f"{window * 1e3:.0f} ms); keep the robot and its tool still")
     return tare
+
+
+def _lag1(w):
+    """Each column's lag-1 autocorrelation, clipped to [0, 0.99] (0 where constant)."""
+    d = w - w.mean(axis=0)
+    var = (d * d).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rho = np.where(var > 0, (d[1:] * d[:-1]).sum(axis=0) / var, 0.0)
+    return np.clip(rho, 0.0, 0.99)
 
 
 def tared(config: StationConfig, tare: Tare) -> StationConfig:

@@ -4,11 +4,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem, NumericParameterIndex
 
 from screwlfd_drake.controller.config import LoadWeights, ProgressAdmittanceConfig
 from screwlfd_drake.systems.modes import Flag, ProgressMode
-from screwlfd_drake.wrench import contact_load, scalar_load
+from screwlfd_drake.wrench import contact_load, noise_load, scalar_load
 
 _ON, _OFF = float(Flag.ON), float(Flag.OFF)
 _FROZEN, _UNLOAD = float(ProgressMode.FROZEN), float(ProgressMode.UNLOAD)
@@ -61,6 +61,7 @@ class ProgressAdmittance(LeafSystem):
     - done
     - load
     - probe_load
+    - probe_floor (with probe_filter_s or probe_unsigned)
     @endsystem
 
     - wrench_E: 6-vector [tx, ty, tz, fx, fy, fz], the wrench the environment
@@ -95,6 +96,11 @@ class ProgressAdmittance(LeafSystem):
       contact load passes a 50 ms filter almost whole. With
       probe_unsigned, the filtered wrench's `wrench.contact_load` instead
       (every term in magnitude: no term cancels another).
+    - probe_floor: the mean of probe_load's function on the sensor's noise
+      alone, through the probe's filter (`wrench.noise_load`, about the
+      current axis, with the active primitive's weights): 0 until
+      `set_sensor_noise` gives the noise a tare measured (decisions E27).
+      Computed when read (once per probe).
 
     Per tick: L from the wrench about the axis, then the paper's
     M_theta v' + B_theta v = -L integrated exactly over the tick (L held),
@@ -154,6 +160,12 @@ class ProgressAdmittance(LeafSystem):
             self._wrench_filtered = self.DeclareDiscreteState(6)
             self._probe_load = self.DeclareDiscreteState(1)
             self.DeclareStateOutputPort("probe_load", self._probe_load)
+            # Per channel, the std of the noise the filtered wrench carries.
+            self._noise = self.DeclareNumericParameter(BasicVector(np.zeros(6)))
+            self.DeclareVectorOutputPort(
+                "probe_floor", 1, self._calc_probe_floor,
+                {self.numeric_parameter_ticket(NumericParameterIndex(self._noise)), self.discrete_state_ticket(self._internal),
+                 self.input_port_ticket(self._axis.get_index())})
         if self._window_slots > 0:
             # [enabled ticks since the epoch, theta at checkpoints (ring)
             # (, theta_measured at checkpoints (ring))]
@@ -161,6 +173,32 @@ class ProgressAdmittance(LeafSystem):
         if self._measured:
             self._theta_measured = self.DeclareVectorInputPort("theta_measured", 1)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def set_sensor_noise(self, context, std, lag1, tare_samples):
+        """Sets probe_floor's noise from the sensor's, as a tare measures it.
+
+        Per channel, raw std sigma and lag-1 autocorrelation rho taken as
+        AR(1) noise: through the probe's filter y += a (x - y) its variance
+        is sigma^2 a / (2 - a) (1 + b rho) / (1 - b rho), b = 1 - a; the
+        tare's mean of n such samples adds sigma^2 (1 + rho) / ((1 - rho) n),
+        an offset the trial carries throughout.
+        """
+        sigma2 = np.asarray(std, float) ** 2
+        rho = np.clip(np.asarray(lag1, float), 0.0, 0.99)
+        a = self._probe_alpha
+        b = 1.0 - a
+        filtered = sigma2 * a / (2.0 - a) * (1.0 + b * rho) / (1.0 - b * rho)
+        offset = sigma2 * (1.0 + rho) / ((1.0 - rho) * max(int(tare_samples), 1))
+        context.get_mutable_numeric_parameter(self._noise).SetFromVector(np.sqrt(filtered + offset))
+
+    def _calc_probe_floor(self, context, output):
+        sigma = context.get_numeric_parameter(self._noise).get_value()
+        if not sigma.any():
+            output.SetAtIndex(0, 0.0)
+            return
+        i = _Internal.read(context, self._internal).index
+        axis = self._axis.Eval(context)
+        output.SetAtIndex(0, noise_load(sigma, axis[:3], axis[3:], self._weights[i]))
 
     def _update(self, context, state):
         internal = _Internal.read(context, self._internal)

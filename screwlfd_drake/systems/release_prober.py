@@ -64,6 +64,7 @@ class ReleaseProber(LeafSystem):
     - X_WE_nominal
     - primitive_epoch
     - enable
+    - load_floor (optional)
     output_ports:
     - X_WE_desired
     - offset_E
@@ -78,11 +79,14 @@ class ReleaseProber(LeafSystem):
     - X_WE_nominal: RigidTransform, the pose to dither about.
     - primitive_epoch: each change restarts the schedule and clears released.
     - enable: a `Flag`; OFF passes the nominal pose through untouched.
+    - load_floor: what the sensor's noise alone adds to |L| (the controller
+      ProgressAdmittance's `probe_floor`, decisions E27), read at each probe's
+      start; unconnected: 0.
     - X_WE_desired: X_WE_nominal moved by offset_E in its own frame (direct
       feedthrough of the nominal pose).
     - offset_E: 3-vector, the current dither offset in the EE frame.
-    - released: a `Flag`, ON once a probe found median |L| < load_threshold (latched
-      until the next epoch).
+    - released: a `Flag`, ON once a probe found median |L| < load_threshold +
+      load_floor (latched until the next epoch).
     - median_load: median |L| of the last finished probe (NaN before one).
 
     Schedule (ticks since the epoch started): the last window_s of every
@@ -104,12 +108,14 @@ class ReleaseProber(LeafSystem):
         self._nominal = self.DeclareAbstractInputPort("X_WE_nominal", AbstractValue.Make(RigidTransform()))
         self._epoch = self.DeclareVectorInputPort("primitive_epoch", 1)
         self._enable = self.DeclareVectorInputPort("enable", 1)
+        self._floor_in = self.DeclareVectorInputPort("load_floor", 1)
         self._schedule = self.DeclareDiscreteState(np.array(_Schedule(), float))
         self._basis = self.DeclareDiscreteState(6)
         self._samples = self.DeclareDiscreteState(self._window_ticks)
         self._offset = self.DeclareDiscreteState(3)
         self._released = self.DeclareDiscreteState(1)
         self._median = self.DeclareDiscreteState([math.nan])
+        self._floor = self.DeclareDiscreteState(1)   # the running probe's load_floor
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self._calc_pose,
             {self.discrete_state_ticket(self._offset), self.input_port_ticket(self._nominal.get_index())})
@@ -143,6 +149,8 @@ class ReleaseProber(LeafSystem):
         if j == 0:
             basis = _Basis(*orthonormal_pair(self._axis.Eval(context)[:3]))
             basis.write(state, self._basis)
+            if self._floor_in.HasValue(context):
+                state.get_mutable_vector(self._floor).SetAtIndex(0, self._floor_in.Eval(context)[0])
         else:
             basis = _Basis.read(context, self._basis)
         state.get_mutable_vector(self._samples).SetAtIndex(j, abs(self._load.Eval(context)[0]))
@@ -152,7 +160,7 @@ class ReleaseProber(LeafSystem):
             median = float(np.median(samples))
             state.get_mutable_vector(self._median).SetAtIndex(0, median)
             state.get_mutable_vector(self._offset).SetZero()
-            if median < self._threshold:
+            if median < self._threshold + context.get_discrete_state(self._floor).GetAtIndex(0):
                 state.get_mutable_vector(self._released).SetAtIndex(0, _ON)
             return
         phi = 2.0 * math.pi * self._turns * (j + 1) / self._window_ticks

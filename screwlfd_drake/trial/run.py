@@ -109,9 +109,24 @@ def tare_simulated_sensor(td, root_context):
     task = make_task(e.task)
     # The same draws as the trial's task (the screw's threads too), on a fresh object.
     task.randomize(np.random.default_rng(e.randomization_seed), e.fixture_error_scale)
-    bias = measure_simulated_tare(task, sim.X_WO, e.station).bias
-    sim.ft_sensor.set_tare(sim.ft_sensor.GetMyMutableContextFromRoot(root_context), bias)
-    return bias
+    tare = measure_simulated_tare(task, sim.X_WO, e.station)
+    sim.ft_sensor.set_tare(sim.ft_sensor.GetMyMutableContextFromRoot(root_context), tare.bias)
+    give_release_test_the_noise(td, root_context, tare)
+    return tare.bias
+
+
+def give_release_test_the_noise(td, root_context, tare):
+    """The reverse controller's release test reads its threshold above the
+    noise `tare` measured (ProgressAdmittance.set_sensor_noise, decisions
+    E27); nothing for a forward or baseline controller, or with
+    controller.probing.noise_floor off."""
+    if not td.experiment.controller.probing.noise_floor or not td.controller.HasSubsystemNamed(
+            "progress_admittance"):
+        return
+    progress = td.controller.GetSubsystemByName("progress_admittance")
+    if progress.HasOutputPort("probe_floor"):
+        progress.set_sensor_noise(progress.GetMyMutableContextFromRoot(root_context),
+                                  tare.std, tare.lag1, tare.samples)
 
 
 def start_simulated_trial(td):
@@ -184,6 +199,8 @@ def run_hardware_trial(e: Experiment, skill=None, lcm=None, loopback=False, q0=N
     td = build_diagram(e, skill, hardware=True, lcm=lcm, q0=q0, loopback=loopback)
     td.station.realtime_rate = realtime_rate
     simulator = Simulator(td.diagram)
+    if tare is not None:
+        give_release_test_the_noise(td, simulator.get_mutable_context(), tare)
     initialize_hardware(lambda: td.initialize(simulator),
                         e.station.hardware.wait_for_first_message_s)
 

@@ -267,3 +267,55 @@ def test_measured_progress_that_does_not_follow_is_a_stall():
     assert _measured_stall(follow=True) is None      # free motion never ends
     done_at = _measured_stall(follow=False)           # frozen from 0.5 s: one window later
     assert done_at is not None and 1400 <= done_at <= 1600
+
+
+@pytest.mark.parametrize("lowpass", [0.0, 0.6])
+def test_the_probe_floor_is_the_mean_unsigned_load_of_the_sensor_noise(lowpass):
+    # White noise, and noise low-passed as FtSensor's lowpass_cutoff_hz does
+    # (AR(1), lag-1 autocorrelation 0.6): the floor set from the raw noise's
+    # std and lag-1 autocorrelation (as a tare measures them; a tare of
+    # 10^9 samples, so no mean error) is the mean probe_load the filtered
+    # noise gives, within sampling error (decisions E27).
+    from screwlfd_drake.station.tare import _lag1
+    rng = np.random.default_rng(3)
+    white = np.hstack([rng.normal(0.0, 0.01, (6000, 3)), rng.normal(0.0, 0.3, (6000, 3))])
+    noise = np.empty_like(white)
+    y = np.zeros(6)
+    for k, x in enumerate(white):
+        y = lowpass * y + (1.0 - lowpass) * x
+        noise[k] = y
+    weights = LoadWeights(kF_par=1.5, kT_par=10.0, kF_perp=1.0, kT_perp=1.0)
+    system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig(),
+                                probe_filter_s=0.05, probe_unsigned=True)
+    simulator, context = simulator_for(system)
+    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
+                    ("primitive_epoch", [1]), ("enable", [1])):
+        system.GetInputPort(name).FixValue(context, v)
+    port = system.GetInputPort("wrench_E")
+    port.FixValue(context, noise[0])
+    advance_ticks(simulator, 1)
+    assert value(system, context, "probe_floor") == 0.0   # no noise given yet
+    system.set_sensor_noise(context, noise.std(axis=0), _lag1(noise), 10**9)
+    probe = []
+    for w in noise:
+        port.FixValue(context, w)
+        advance_ticks(simulator, 1)
+        probe.append(value(system, context, "probe_load"))
+    assert value(system, context, "probe_floor") == pytest.approx(np.mean(probe[500:]), rel=0.08)
+
+
+def test_the_tares_mean_error_raises_the_floor():
+    weights = LoadWeights(kF_par=1.0, kT_par=0.0, kF_perp=0.0, kT_perp=0.0)
+    system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig(),
+                                probe_filter_s=0.05, probe_unsigned=True)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("axis_E").FixValue(context, [0, 0, 1, 0, 0, 0])
+    sigma = [0.0] * 5 + [0.3]
+    floors = []
+    for n in (10**9, 200):
+        system.set_sensor_noise(context, sigma, np.zeros(6), n)
+        floors.append(system.GetOutputPort("probe_floor").Eval(context)[0])
+    a = 1e-3 / 0.051
+    # |f_z| of N(0, s): s sqrt(2/pi); s^2 = 0.09 a / (2 - a) filtered, + 0.09 / 200 the tare's.
+    assert floors[0] == pytest.approx(math.sqrt(2 / math.pi * 0.09 * a / (2 - a)))
+    assert floors[1] == pytest.approx(math.sqrt(2 / math.pi * (0.09 * a / (2 - a) + 0.09 / 200)))

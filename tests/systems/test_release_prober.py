@@ -84,3 +84,16 @@ def test_new_epoch_clears_released():
     fix["load"].FixValue(context, [3.0])
     advance_ticks(simulator, 1500)
     assert value(system, context, "released") == 0.0
+
+
+def test_the_load_floor_raises_the_threshold_for_the_probe():
+    # |L| 0.6 against the 0.5 threshold: held; with a noise floor of 0.2 read
+    # at the probe's start (decisions E27), released.
+    system, simulator, context, _ = make(load=0.6)
+    advance_ticks(simulator, 1000)
+    assert value(system, context, "released") == 0.0
+    system, simulator, context, _ = make(load=0.6)
+    system.GetInputPort("load_floor").FixValue(context, [0.2])
+    advance_ticks(simulator, 1000)
+    assert value(system, context, "released") == 1.0
+    assert value(system, context, "median_load") == pytest.approx(0.6)

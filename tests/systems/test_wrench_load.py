@@ -46,3 +46,13 @@ def test_contact_load_lets_no_term_cancel_another():
     assert abs(scalar_load(w, s, q, weights)) < 0.01          # cancels: reads "free"
     assert contact_load(w, s, q, weights) == pytest.approx(30 * 0.009 + 0.1 * 2.7)
     assert contact_load(wrench(), s, q, weights) == 0.0
+
+
+@pytest.mark.parametrize("s, q", [((0, 0, 1.0), (0, 0, 0.0)), ((0, 0.6, 0.8), (0.05, 0.02, 0.0))])
+def test_noise_load_is_the_mean_contact_load_of_gaussian_noise(s, q):
+    from screwlfd_drake.wrench import contact_load, noise_load
+    weights = LoadWeights(kF_par=1.5, kT_par=10.0, kF_perp=1.0, kT_perp=1.0)
+    sigma = np.array([0.001, 0.002, 0.001, 0.03, 0.03, 0.04])
+    x = np.random.default_rng(4).standard_normal((40000, 6)) * sigma
+    mean = np.mean([contact_load(w.tolist(), s, q, weights) for w in x])
+    assert noise_load(sigma, s, q, weights) == pytest.approx(mean, rel=0.02)
