@@ -15,6 +15,8 @@ at q0 and no controller (the ceiling a trial can reach), and once, a bare
 arm, the same Panda and hand with no task objects and no Python systems
 (the ceiling of the station). Quick: the peg only, each trial cut after 8 s
 (+1 s guard), so it ends unjudged (reason none) unless the skill ended first.
+Once, the floor of a Python LeafSystem (bench/floor.py): what each of our
+stages would cost per step if its callbacks did no work.
 """
 
 import time
@@ -180,6 +182,8 @@ def run(quick=False):
              f"{ik:.1f}x real time on the wall ({1e3 / ik:.0f} us per step)"),
             ("DiffIK stage alone, controller.diff_ik: closed_form (Python)",
              f"{closed:.1f}x real time on the wall ({1e3 / closed:.0f} us per step)")]
+    from screwlfd_drake.bench.floor import floor_rows
+    rows += floor_rows(station_s)
     for task in (["peg"] if quick else TASKS):
         for direction in ("forward", "reverse"):
             e = _experiment(task, direction, quick)
