@@ -95,6 +95,13 @@ class ProgressAdmittanceConfig:
     # of nominal) is a stall too. A reversed primitive ends on release or
     # stall, and a release test cannot pass while the arm is stuck.
     measured_window_stall: bool = True
+    # Ours, off (0) by default: read in forward only. A translation past its
+    # demonstrated length runs at most this fast (m/s): progress, the
+    # admittance's speed included, is scaled by it / the nominal speed.
+    # A cut demonstration's last translation carries its cruise speed
+    # (the peg's held-out teacher 25: 14.4 mm/s from the 0.6 cut, 9.5 mm/s
+    # complete), and it strikes the hole's floor at that speed.
+    past_end_speed_m_s: float = 0.0
 
 
 @dataclass

@@ -183,7 +183,8 @@ def build_controller(direction, primitives, dmp, config=ControllerConfig(), need
         primitives, config.load_translation, config.load_screw, config.progress, dt,
         probe_filter_s=0.0 if forward else config.probing.wrench_filter_s,
         probe_unsigned=not forward and config.probing.unsigned_load,
-        measured_stall=measured_stall))
+        measured_stall=measured_stall,
+        past_end_speed=config.progress.past_end_speed_m_s if forward else 0.0))
     if measured_stall:
         b.Connect(generator.GetOutputPort("theta_measured"),
                   progress.GetInputPort("theta_measured"))

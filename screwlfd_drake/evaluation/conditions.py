@@ -161,6 +161,8 @@ _ADDED_FIELDS = {("fixture_error_scale",): 1.0,
                  ("controller", "regrasp", "reanchor_along_axis"): False,
                  # Rows before it kept the DMP baselines' hand closed (D5).
                  ("controller", "supervisor", "dmp_replay_gripper"): False,
+                 # Off by default; rows before it had no such limit (E28).
+                 ("controller", "progress", "past_end_speed_m_s"): 0.0,
                  # Rows before it read the release threshold alone (E27).
                  ("controller", "probing", "noise_floor"): False}
 _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),

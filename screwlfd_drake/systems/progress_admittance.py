@@ -106,12 +106,17 @@ class ProgressAdmittance(LeafSystem):
     M_theta v' + B_theta v = -L integrated exactly over the tick (L held),
     theta_dot = theta_dot_0 + v, theta += theta_dot dt. B_theta = 10 /
     theta_dot_0 and M_theta = 0.05 B_theta, so a steady load L = 10 stops
-    progress whatever the primitive's speed. All outputs are discrete state.
+    progress whatever the primitive's speed. With past_end_speed > 0 a
+    translation whose theta has reached its |theta_end| integrates
+    r theta_dot instead, r = past_end_speed / theta_dot_0 (< 1): the same
+    admittance, slowed in time, so L = 10 still stops it, and the stall
+    rules compare theta_dot before r and the window's advance times r.
+    All outputs are discrete state.
     """
 
     def __init__(self, primitives, load_translation=LoadWeights(), load_screw=LoadWeights(),
                  config=ProgressAdmittanceConfig(), period_s=1e-3, probe_filter_s=0.0,
-                 probe_unsigned=False, measured_stall=False):
+                 probe_unsigned=False, measured_stall=False, past_end_speed=0.0):
         super().__init__()
         if not primitives:
             raise ValueError("ProgressAdmittance needs at least one primitive")
@@ -126,6 +131,11 @@ class ProgressAdmittance(LeafSystem):
             self._decay.append(math.exp(-period_s * damping / mass))
             self._weights.append(load_screw if primitive.kind == "screw" else load_translation)
         self._axial_weights = [_axial(w) for w in self._weights]
+        # Per primitive: (|theta_end|, the rate past it), or None (no limit).
+        self._past_end = [
+            (abs(float(p.theta_end)), min(1.0, past_end_speed / speed))
+            if past_end_speed > 0 and p.kind == "translation" and speed > past_end_speed else None
+            for p, speed in zip(primitives, self._speed)]
         self._stall_fraction = config.termination_speed_fraction
         self._stall_ticks = max(1, round(config.termination_duration_s / period_s))
         self._probe_alpha = period_s / (probe_filter_s + period_s) if probe_filter_s > 0 else None
@@ -237,17 +247,24 @@ class ProgressAdmittance(LeafSystem):
         steady = -load / self._damping[i]
         v = steady + (internal.v - steady) * self._decay[i]
         theta_dot = v if unload else self._speed[i] + v
-        theta = context.get_discrete_state(self._theta).GetAtIndex(0) + theta_dot * self._dt
         slow = (abs(theta_dot) if unload else theta_dot) < self._stall_fraction * self._speed[i]
+        theta = context.get_discrete_state(self._theta).GetAtIndex(0)
+        rate = 1.0
+        past_end = self._past_end[i]
+        if past_end is not None and not unload and theta >= past_end[0]:
+            rate = past_end[1]
+            theta_dot *= rate
+        theta += theta_dot * self._dt
         stall = internal.stall_ticks + 1 if slow else 0
         _Internal(v, stall, internal.epoch, i).write(state, self._internal)
         state.get_mutable_vector(self._theta).SetAtIndex(0, theta)
         state.get_mutable_vector(self._theta_dot).SetAtIndex(0, theta_dot)
         state.get_mutable_vector(self._load).SetAtIndex(0, load)
-        if stall >= self._stall_ticks or not unload and self._window_stalled(context, state, i, theta):
+        if stall >= self._stall_ticks or not unload and self._window_stalled(
+                context, state, i, theta, rate):
             state.get_mutable_vector(self._done).SetAtIndex(0, _ON)
 
-    def _window_stalled(self, context, state, i, theta):
+    def _window_stalled(self, context, state, i, theta, rate=1.0):
         """Counts the tick; at a checkpoint, whether theta advanced less than
         the window's bound since the checkpoint one window ago (the epoch's
         start, theta 0, for the first), and stores theta in that slot."""
@@ -261,7 +278,7 @@ class ProgressAdmittance(LeafSystem):
             return False
         slot = 1 + checkpoint % self._window_slots
         full = checkpoint >= self._window_slots
-        stalled = full and theta - window.GetAtIndex(slot) < self._window_advance[i]
+        stalled = full and theta - window.GetAtIndex(slot) < rate * self._window_advance[i]
         window.SetAtIndex(slot, theta)
         if self._measured:
             measured = self._theta_measured.Eval(context)[0]

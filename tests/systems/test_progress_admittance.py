@@ -319,3 +319,38 @@ def test_the_tares_mean_error_raises_the_floor():
     # |f_z| of N(0, s): s sqrt(2/pi); s^2 = 0.09 a / (2 - a) filtered, + 0.09 / 200 the tare's.
     assert floors[0] == pytest.approx(math.sqrt(2 / math.pi * 0.09 * a / (2 - a)))
     assert floors[1] == pytest.approx(math.sqrt(2 / math.pi * (0.09 * a / (2 - a) + 0.09 / 200)))
+
+
+def test_past_its_demonstrated_end_a_translation_slows_to_the_past_end_speed():
+    # 10 mm in 2 s (5 mm/s nominal); past 10 mm at most 2 mm/s (decisions
+    # E28); free of load it still never stalls, and off it runs on at 5 mm/s.
+    def run(past_end_speed, ticks):
+        system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, ProgressAdmittanceConfig(),
+                                    past_end_speed=past_end_speed)
+        simulator, context = simulator_for(system)
+        for name, v in (("wrench_E", np.zeros(6)), ("axis_E", [0, 0, 1, 0, 0, 0]),
+                        ("primitive_index", [0]), ("primitive_epoch", [1]), ("enable", [1])):
+            system.GetInputPort(name).FixValue(context, v)
+        advance_ticks(simulator, 1 + ticks)
+        return (value(system, context, "theta"), value(system, context, "theta_dot"),
+                value(system, context, "done"))
+    theta, theta_dot, done = run(0.002, 3000)
+    assert theta_dot == pytest.approx(0.002)
+    assert theta == pytest.approx(0.010 + 0.002 * 1.0, abs=1e-5)
+    assert done == 0.0
+    assert run(0.0, 3000)[0] == pytest.approx(0.015, abs=1e-5)
+    assert run(0.010, 3000)[0] == pytest.approx(0.015, abs=1e-5)   # faster than nominal: no limit
+
+
+def test_past_the_end_a_steady_load_of_10_still_stops_progress():
+    system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, ProgressAdmittanceConfig(),
+                                past_end_speed=0.002)
+    simulator, context = simulator_for(system)
+    for name, v in (("wrench_E", np.zeros(6)), ("axis_E", [0, 0, 1, 0, 0, 0]),
+                    ("primitive_index", [0]), ("primitive_epoch", [1]), ("enable", [1])):
+        system.GetInputPort(name).FixValue(context, v)
+    advance_ticks(simulator, 2500)
+    system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -10.0)))
+    advance_ticks(simulator, 1000)
+    assert value(system, context, "done") == 1.0
+    assert abs(value(system, context, "theta_dot")) < 1e-4
