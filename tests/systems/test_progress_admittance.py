@@ -99,15 +99,20 @@ def test_disabled_progress_is_frozen():
     assert value(system, context, "theta") == theta
 
 
+def _fix_translation_along_z(system, context):
+    """Every input but the wrench: primitive 0, an axis along z through E, driving."""
+    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
+                    ("primitive_epoch", [1]), ("enable", [1])):
+        system.GetInputPort(name).FixValue(context, v)
+
+
 def _probe(filter_s, wrenches):
     """probe_load and load after each of `wrenches` (one per tick), perp weights on."""
     weights = LoadWeights(kF_par=1.0, kT_par=5.0, kF_perp=1.0, kT_perp=0.1)
     system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig(),
                                 probe_filter_s=filter_s)
     simulator, context = simulator_for(system)
-    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
-                    ("primitive_epoch", [1]), ("enable", [1])):
-        system.GetInputPort(name).FixValue(context, v)
+    _fix_translation_along_z(system, context)
     port = system.GetInputPort("wrench_E")
     port.FixValue(context, wrenches[0])
     advance_ticks(simulator, 1)
@@ -183,9 +188,7 @@ def _bounce(config, mean_force_z, seconds=3.0, half_period_ticks=29, swing_N=20.
     theta_dot per tick."""
     system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, config)
     simulator, context = simulator_for(system)
-    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
-                    ("primitive_epoch", [1]), ("enable", [1])):
-        system.GetInputPort(name).FixValue(context, v)
+    _fix_translation_along_z(system, context)
     port = system.GetInputPort("wrench_E")
     port.FixValue(context, wrench())
     advance_ticks(simulator, 1)
@@ -288,9 +291,7 @@ def test_the_probe_floor_is_the_mean_unsigned_load_of_the_sensor_noise(lowpass):
     system = ProgressAdmittance([TRANSLATION], weights, weights, ProgressAdmittanceConfig(),
                                 probe_filter_s=0.05, probe_unsigned=True)
     simulator, context = simulator_for(system)
-    for name, v in (("axis_E", [0, 0, 1, 0, 0, 0]), ("primitive_index", [0]),
-                    ("primitive_epoch", [1]), ("enable", [1])):
-        system.GetInputPort(name).FixValue(context, v)
+    _fix_translation_along_z(system, context)
     port = system.GetInputPort("wrench_E")
     port.FixValue(context, noise[0])
     advance_ticks(simulator, 1)
@@ -328,9 +329,8 @@ def test_past_its_demonstrated_end_a_translation_slows_to_the_past_end_speed():
         system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, ProgressAdmittanceConfig(),
                                     past_end_speed=past_end_speed)
         simulator, context = simulator_for(system)
-        for name, v in (("wrench_E", np.zeros(6)), ("axis_E", [0, 0, 1, 0, 0, 0]),
-                        ("primitive_index", [0]), ("primitive_epoch", [1]), ("enable", [1])):
-            system.GetInputPort(name).FixValue(context, v)
+        _fix_translation_along_z(system, context)
+        system.GetInputPort("wrench_E").FixValue(context, np.zeros(6))
         advance_ticks(simulator, 1 + ticks)
         return (value(system, context, "theta"), value(system, context, "theta_dot"),
                 value(system, context, "done"))
@@ -346,9 +346,8 @@ def test_past_the_end_a_steady_load_of_10_still_stops_progress():
     system = ProgressAdmittance([TRANSLATION], WEIGHTS, WEIGHTS, ProgressAdmittanceConfig(),
                                 past_end_speed=0.002)
     simulator, context = simulator_for(system)
-    for name, v in (("wrench_E", np.zeros(6)), ("axis_E", [0, 0, 1, 0, 0, 0]),
-                    ("primitive_index", [0]), ("primitive_epoch", [1]), ("enable", [1])):
-        system.GetInputPort(name).FixValue(context, v)
+    _fix_translation_along_z(system, context)
+    system.GetInputPort("wrench_E").FixValue(context, np.zeros(6))
     advance_ticks(simulator, 2500)
     system.GetInputPort("wrench_E").FixValue(context, wrench(force=(0, 0, -10.0)))
     advance_ticks(simulator, 1000)
