@@ -98,9 +98,9 @@ class ProgressAdmittanceConfig:
     # Ours, off (0) by default: read in forward only. A translation past its
     # demonstrated length runs at most this fast (m/s): progress, the
     # admittance's speed included, is scaled by it / the nominal speed.
-    # A cut demonstration's last translation carries its cruise speed
-    # (the peg's held-out teacher 25: 14.4 mm/s from the 0.6 cut, 9.5 mm/s
-    # complete), and it strikes the hole's floor at that speed.
+    # A cut demonstration's last translation carries its cruise speed (the
+    # peg's held-out teacher 25: 9.5 mm/s complete, 14.4 from the 0.6 cut,
+    # 20.7 from the 0.45 cut, which struck the hole's floor at 24 N; E28).
     past_end_speed_m_s: float = 0.0
 
 

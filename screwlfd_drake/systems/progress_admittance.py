@@ -111,7 +111,7 @@ class ProgressAdmittance(LeafSystem):
     r theta_dot instead, r = past_end_speed / theta_dot_0 (< 1): the same
     admittance, slowed in time, so L = 10 still stops it, and the stall
     rules compare theta_dot before r and the window's advance times r.
-    All outputs are discrete state.
+    All outputs but probe_floor are discrete state.
     """
 
     def __init__(self, primitives, load_translation=LoadWeights(), load_screw=LoadWeights(),
