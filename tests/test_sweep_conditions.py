@@ -249,3 +249,13 @@ def test_the_noise_floor_keys_again_only_the_noisy_reverse_rows_of_the_primitive
     for job, again in zip(today, changed):
         direction, condition = job.cell[2], base_row(job)["condition"]
         assert again == (direction == "reverse" and condition in ("ft_noise_bias", "both"))
+
+
+def test_the_past_end_speed_enters_only_the_forward_keys_of_the_primitives():
+    field = {"controller": {"progress": {"past_end_speed_m_s": 0.005}}}
+    assert key_dict({"method": "ours", "task": "peg", "direction": "forward",
+                     **copy.deepcopy(field)})["controller"] == field["controller"]
+    assert key_dict({"method": "ours", "task": "peg", "direction": "reverse",
+                     **copy.deepcopy(field)})["controller"]["progress"] == {}
+    assert key_dict({"method": "dmp", "task": "peg", "direction": "forward",
+                     **copy.deepcopy(field)})["controller"]["progress"] == {}

@@ -176,7 +176,8 @@ _REVERSE_ONLY = (("controller", "supervisor", "unload_after_stall"),
 _PRIMITIVES_ONLY = (("controller", "supervisor", "probe_after_demonstrated_length"),
                     ("controller", "supervisor", "intermediate_bound_factor"),
                     ("controller", "progress", "measured_window_stall"),
-                    ("controller", "probing", "noise_floor"))
+                    ("controller", "probing", "noise_floor"),
+                    ("controller", "progress", "past_end_speed_m_s"))
 
 
 # Ours alone: a baseline's controller never runs them (trial/diagram.py).
@@ -191,6 +192,9 @@ _REGRASP_ONLY = (("controller", "regrasp", "reanchor_along_axis"),)
 # Read only by the DMP baselines of a task that regrasps (the only
 # demonstrations whose gripper opens).
 _DMP_REGRASP_ONLY = (("controller", "supervisor", "dmp_replay_gripper"),)
+
+# Read only by the forward controller's primitives (E28).
+_FORWARD_ONLY = (("controller", "progress", "past_end_speed_m_s"),)
 
 # Read only where the simulated sensor has noise: without it the tare's
 # spread is a still arm's (below 1e-6 N) and the floor it gives below 1e-5
@@ -233,7 +237,8 @@ def key_dict(experiment: dict):
                 or (dmp or not regrasps) and path in _REGRASP_ONLY
                 or not (dmp and regrasps) and path in _DMP_REGRASP_ONLY
                 or (not forward or dmp or not free_start) and path in _SEARCH_ONLY
-                or noiseless and path in _NOISY_SENSOR_ONLY):
+                or noiseless and path in _NOISY_SENSOR_ONLY
+                or not forward and path in _FORWARD_ONLY):
             parent.pop(path[-1], None)
     # The world's models, where they are not the ones every row before had.
     task = out.get("task")
