@@ -104,7 +104,7 @@ def test_the_lag1_autocorrelation_tells_white_noise_from_low_passed():
     for k, x in enumerate(white):
         y = 0.7 * y + 0.3 * x
         low[k] = y
-    assert np.all(_lag1(white) < 0.06)
+    assert np.all(np.abs(_lag1(white)) < 0.06)
     np.testing.assert_allclose(_lag1(low), 0.7, atol=0.05)
     assert np.all(_lag1(np.ones((50, 6))) == 0.0)
 

@@ -61,5 +61,5 @@ def floor_rows(duration_s):
     computed = python_system_floor(duration_s, computed_output=True)
     return [(f"{N_SYSTEMS} empty Python LeafSystems in a chain (1 kHz update, state output)",
              f"{state:.1f} us per system per step (CPU; {N_SYSTEMS * state:.0f} us for all)"),
-            (f"the same with a computed output read by the next",
+            ("the same with a computed output read by the next",
              f"{computed:.1f} us per system per step (CPU; {N_SYSTEMS * computed:.0f} us for all)")]

@@ -38,8 +38,8 @@ class Tare:
     window_s: float
     samples: int
     q0: np.ndarray          # (7,) where the arm was held
-    # (6,) each channel's lag-1 autocorrelation over the window, clipped to
-    # [0, 0.99]: 0 for white noise; how much a low-pass correlates it.
+    # (6,) each channel's lag-1 autocorrelation over the window: about 0
+    # for white noise; how much a low-pass correlates it.
     lag1: np.ndarray = None
 
     def __str__(self):
@@ -132,12 +132,11 @@ def _still_mean(w, window, q0, field_name):
 
 
 def _lag1(w):
-    """Each column's lag-1 autocorrelation, clipped to [0, 0.99] (0 where constant)."""
+    """Each column's lag-1 autocorrelation (0 where constant)."""
     d = w - w.mean(axis=0)
     var = (d * d).sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        rho = np.where(var > 0, (d[1:] * d[:-1]).sum(axis=0) / var, 0.0)
-    return np.clip(rho, 0.0, 0.99)
+        return np.where(var > 0, (d[1:] * d[:-1]).sum(axis=0) / var, 0.0)
 
 
 def tared(config: StationConfig, tare: Tare) -> StationConfig:

@@ -133,7 +133,7 @@ class ProgressAdmittance(LeafSystem):
         self._axial_weights = [_axial(w) for w in self._weights]
         # Per primitive: (|theta_end|, the rate past it), or None (no limit).
         self._past_end = [
-            (abs(float(p.theta_end)), min(1.0, past_end_speed / speed))
+            (abs(float(p.theta_end)), past_end_speed / speed)
             if past_end_speed > 0 and p.kind == "translation" and speed > past_end_speed else None
             for p, speed in zip(primitives, self._speed)]
         self._stall_fraction = config.termination_speed_fraction
@@ -174,7 +174,8 @@ class ProgressAdmittance(LeafSystem):
             self._noise = self.DeclareNumericParameter(BasicVector(np.zeros(6)))
             self.DeclareVectorOutputPort(
                 "probe_floor", 1, self._calc_probe_floor,
-                {self.numeric_parameter_ticket(NumericParameterIndex(self._noise)), self.discrete_state_ticket(self._internal),
+                {self.numeric_parameter_ticket(NumericParameterIndex(self._noise)),
+                 self.discrete_state_ticket(self._internal),
                  self.input_port_ticket(self._axis.get_index())})
         if self._window_slots > 0:
             # [enabled ticks since the epoch, theta at checkpoints (ring)
@@ -187,8 +188,8 @@ class ProgressAdmittance(LeafSystem):
     def set_sensor_noise(self, context, std, lag1, tare_samples):
         """Sets probe_floor's noise from the sensor's, as a tare measures it.
 
-        Per channel, raw std sigma and lag-1 autocorrelation rho taken as
-        AR(1) noise: through the probe's filter y += a (x - y) its variance
+        Per channel, raw std sigma and lag-1 autocorrelation rho (clipped
+        to [0, 0.99]) taken as AR(1) noise: through the probe's filter y += a (x - y) its variance
         is sigma^2 a / (2 - a) (1 + b rho) / (1 - b rho), b = 1 - a; the
         tare's mean of n such samples adds sigma^2 (1 + rho) / ((1 - rho) n),
         an offset the trial carries throughout.
